@@ -44,7 +44,6 @@ from dogbot.experiment import Experiment
 from dogbot.interrupt import check_interrupt
 from dogbot.validation import read_bytes
 
-CHUNKS_PER_THREAD = 4  # enough chunks to balance, few enough to amortise a round trip over the network
 TASK_RETRIES = 2  # for exceptions raised by a task; a lost worker is rescheduled by Dask itself
 CACHED_EXPERIMENTS = 8  # per worker thread; a sweep may send several configs to one worker
 
@@ -161,7 +160,7 @@ class DaskPool:
         seeds = tuple(seeds)
         if not keys:
             return []
-        chunks = chunk_keys(keys, self.threads(), per_slot=CHUNKS_PER_THREAD, min_episodes=0)
+        chunks = chunk_keys(keys, self.threads())
         # The payload goes inline with every task (a few kB): data scattered to
         # one worker would die with it, and the tasks that need it would fail.
         # Unique keys, because a key cancelled here could otherwise cancel an equal

@@ -2,7 +2,7 @@
 
 Each evaluation depends only on the program and the noise seeds, never on which
 worker ran it (``dogbot.evolve.scoring``), so results are the same for any
-number of workers. Tasks are sized by episodes (programs x trials), and all
+number of workers. Tasks are cut largest first (``chunk_keys``), and all
 trials of a program stay in one task.
 """
 
@@ -39,31 +39,29 @@ def _evaluate_chunk(keys: list[Hashable], seeds: tuple[int, ...]) -> list[Evalua
     return [evaluate_key(_WORKER_EXPERIMENT, key, seeds) for key in keys]
 
 
-TASKS_PER_WORKER = 8
-"""Tasks per worker and call: the pool hands the next task to whichever worker is
-free, so the last task to finish is short. Each task is all trials of some
-programs (the trial loop stays in one process)."""
-
-MIN_TASK_EPISODES = 24
-"""Fewer episodes than this per task and the round trip to the worker (about a
-millisecond) starts to count against the episodes' own time (about one each)."""
+GUIDED_SHARE = 2
+"""Each task takes 1/(GUIDED_SHARE x workers) of the programs not yet handed out."""
 
 
-def chunk_keys(
-    keys: Sequence[Hashable], slots: int, *, per_slot: int = TASKS_PER_WORKER, trials: int = 1,
-    min_episodes: int = MIN_TASK_EPISODES,
-) -> list[list[Hashable]]:
-    """``keys`` cut into consecutive chunks for ``slots`` parallel workers.
+def chunk_keys(keys: Sequence[Hashable], slots: int, *, share: int = GUIDED_SHARE) -> list[list[Hashable]]:
+    """``keys`` cut into consecutive chunks for ``slots`` parallel workers, largest first.
 
-    About ``per_slot`` chunks per slot, but sized by episodes (keys x
-    ``trials``), none below ``min_episodes`` unless there are not that many: a
-    run with many trials gets many small tasks rather than a few long ones. The
-    cut depends only on the arguments, and every key's evaluation only on the
-    key and the seeds, so results do not depend on how the chunks fall."""
-    by_count = math.ceil(len(keys) / (slots * per_slot))
-    by_cost = math.ceil(min_episodes / max(1, trials))
-    size = max(1, by_count, by_cost)
-    return [list(keys[i : i + size]) for i in range(0, len(keys), size)]
+    Guided self-scheduling: each chunk is 1/(``share`` x ``slots``) of the keys
+    not yet cut, so the first tasks are big and the last ones hold a single key.
+    The workers take the next task as they come free, so they finish within one
+    small task of each other, and the round trips grow only with the logarithm
+    of the keys. (Equal chunks of 1/8 of a worker's share left one worker idle
+    for 5-7 % of a generation, waiting for the other's last task; a floor of
+    24 episodes per task kept a racing round of 4 programs on one worker.)
+    The cut depends only on the arguments, and every key's evaluation only on
+    the key and the seeds, so results do not depend on how the chunks fall."""
+    chunks: list[list[Hashable]] = []
+    start = 0
+    while start < len(keys):
+        size = math.ceil((len(keys) - start) / (share * slots))
+        chunks.append(list(keys[start : start + size]))
+        start += size
+    return chunks
 
 
 def _ready(_: int) -> None:
@@ -137,7 +135,7 @@ class LocalPool:
         seeds = tuple(seeds)
         if self.workers == 1 or len(keys) < 2:
             return [evaluate_key(self.experiment, key, seeds) for key in keys]
-        chunks = chunk_keys(keys, self.workers, trials=len(seeds))
+        chunks = chunk_keys(keys, self.workers)
         results: list[Evaluation] = []
         for chunk_result in self._executor().map(_evaluate_chunk, chunks, [seeds] * len(chunks)):
             check_interrupt()

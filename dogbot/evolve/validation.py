@@ -258,7 +258,7 @@ def screen(
 
 def _run_in_pool(experiments: Sequence[Experiment], tasks: list[Task], workers: int, record: bool) -> list[Episode]:
     configs = tuple(json.dumps(x.config.to_dict(), sort_keys=True) for x in experiments)
-    chunks = chunk_keys(tasks, workers, per_slot=4, min_episodes=0)  # one episode per task
+    chunks = chunk_keys(tasks, workers)  # a task is one episode
     episodes: list[Episode] = []
     try:
         with start_workers(workers, ignore_interrupts) as pool:

@@ -141,7 +141,7 @@ def test_ctrl_c_stops_the_generation_and_cancels_its_tasks(cluster, client, expe
         with deferred_interrupts():
             os.kill(os.getpid(), signal.SIGINT)  # deferred: only sets the flag
             with pytest.raises(KeyboardInterrupt):
-                evaluator.evaluate(keys * 2, SEEDS)  # 8 chunks
+                evaluator.evaluate(keys * 2, SEEDS)
         deadline = time.monotonic() + 10
         while ours(key for running in client.processing().values() for key in running):
             assert time.monotonic() < deadline, "tasks left running after Ctrl-C"

@@ -3,12 +3,10 @@
 import random
 
 from dogbot.config import load_config
-from dogbot.evolve.pool import (
-    MIN_TASK_EPISODES,
-    TASKS_PER_WORKER,
-    LocalPool,
-    chunk_keys,
-)
+import heapq
+import math
+
+from dogbot.evolve.pool import LocalPool, chunk_keys
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key
 from dogbot.gp.population import random_population
@@ -17,23 +15,36 @@ from dogbot.gp.primitives import make_pset
 
 def test_chunks_keep_every_key_once_in_order():
     keys = [("tokens", (str(i),)) for i in range(101)]
-    for trials in (1, 3, 10):
-        chunks = chunk_keys(keys, 2, trials=trials)
+    for slots in (1, 2, 3, 8):
+        chunks = chunk_keys(keys, slots)
         assert [k for chunk in chunks for k in chunk] == keys
+        assert all(chunks)
+    assert chunk_keys([], 2) == []
 
 
-def test_chunks_are_sized_by_episodes_not_by_programs():
-    keys = list(range(200))
-    # One trial per program: tasks of at least MIN_TASK_EPISODES episodes, so the
-    # round trip to a worker stays small against the work.
-    single = chunk_keys(keys, 2, trials=1)
-    assert all(len(c) >= MIN_TASK_EPISODES for c in single[:-1])
-    # Ten trials: the same programs are ten times the work, cut into more, smaller
-    # tasks, so the last one to finish keeps the other worker waiting only briefly.
-    many = chunk_keys(keys, 2, trials=10)
-    assert len(many) >= 2 * TASKS_PER_WORKER
-    assert len(many) > len(single)
-    assert all(len(c) * 10 >= MIN_TASK_EPISODES for c in many[:-1])
+def makespan(chunks: list[list], slots: int) -> int:
+    """When the last of ``slots`` workers finishes, each taking the next chunk as it
+    comes free (as the pool hands them out), every key costing one unit."""
+    free = [0] * slots
+    for chunk in chunks:
+        heapq.heappush(free, heapq.heappop(free) + len(chunk))
+    return max(free)
+
+
+def test_workers_finish_within_one_program_of_each_other():
+    # The last tasks hold single programs, so no worker waits long for another.
+    # (Equal chunks of 19 programs, the previous cut of 298 programs for two
+    # workers, finish 3 programs after the ideal.)
+    for n in (4, 5, 37, 91, 298, 500, 2000):
+        for slots in (2, 3, 8):
+            assert makespan(chunk_keys(list(range(n)), slots), slots) <= math.ceil(n / slots) + 1, (n, slots)
+
+
+def test_round_trips_grow_with_the_logarithm_of_the_programs():
+    assert len(chunk_keys(list(range(500)), 2)) <= 24
+    assert len(chunk_keys(list(range(5000)), 2)) <= len(chunk_keys(list(range(500)), 2)) + 10
+    # Fewer programs than workers: one each, so a small racing round is still shared.
+    assert [len(c) for c in chunk_keys(list(range(4)), 2)] == [1, 1, 1, 1]
 
 
 def test_two_workers_give_the_results_of_one(small_config):
