@@ -33,7 +33,7 @@ from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.scoring import Evaluation, evaluate_key
 from dogbot.evolve.selection import entry_rank_key, parent_order, rank_key, ranked
 from dogbot.experiment import Experiment, episode_seed
-from dogbot.gp.controller import behaviour_key
+from dogbot.gp.controller import BehaviourKey, behaviour_key
 from dogbot.gp.population import random_population
 from dogbot.gp.primitives import make_pset
 from dogbot.gp.text import to_text
@@ -83,6 +83,19 @@ class Evolution:
         population = [to_tokens(t) for t in seeded + list(fresh)]
         return RunState(generation=0, population=population, rng_state=RunState.rng_to_json(rng))
 
+    def _parsed(self, population: list[list[str]]) -> tuple[list[gp.PrimitiveTree], list[BehaviourKey]]:
+        """Each program's tree and behaviour key. About half of a bred population
+        repeats another program (reproduction's copies, operators that give a
+        parent back unchanged); equal token lists share one tree and one key,
+        which is safe because breeding never changes a tree."""
+        parsed: dict[tuple[str, ...], tuple[gp.PrimitiveTree, BehaviourKey]] = {}
+        for i, tokens in enumerate(population):
+            if tuple(tokens) not in parsed:
+                tree = self.tree(tokens, f"population[{i}]")
+                parsed[tuple(tokens)] = tree, behaviour_key(tree, self.config.gp.typing)
+        pairs = [parsed[tuple(tokens)] for tokens in population]
+        return [tree for tree, _ in pairs], [key for _, key in pairs]
+
     # -- one generation ----------------------------------------------------
     def step(self, state: RunState) -> dict[str, Any]:
         """Evaluate ``state``'s population, log it, and breed the next one (in place).
@@ -90,8 +103,7 @@ class Evolution:
         started = time.perf_counter()
         config = self.config
         g = state.generation
-        trees = [self.tree(tokens, f"population[{i}]") for i, tokens in enumerate(state.population)]
-        keys = [behaviour_key(t, config.gp.typing) for t in trees]
+        trees, keys = self._parsed(state.population)
         copies = Counter(keys)
         distinct = list(copies)
         by_key = evaluate_generation(self.evaluator, self.experiment, distinct, copies, g)
