@@ -1,12 +1,12 @@
 """Evolution speed: the table cache's savings and the wall time of ``dogbot evolve
 configs/maze1.yaml``, then whole generations on 1 worker and on all cores.
 
-    python benchmarks/bench_evolve.py [--trials N] [--generations G] [--rounds R]
+    python benchmarks/bench_evolve.py [--config FILE] [--trials N] [--generations G] [--rounds R]
 
-The generation rate is measured as a run spends it: ``Evolution.step`` on the
-maze-1 config with ``evolution.trials`` set to ``--trials`` (several noisy
-episodes per program, as robust evolution needs), evaluation, ranking and
-breeding included. The 1-worker and all-core runs alternate rounds and each
+The generation rate is measured as a run spends it: ``Evolution.step`` on a
+shipped config (maze 1 by default: 3 noisy trials per program and up to 10,
+raced, for those that reach the goal), evaluation, racing, ranking and
+breeding included; ``--trials`` overrides ``evolution.trials``. The 1-worker and all-core runs alternate rounds and each
 keeps its best, so load from other processes does not fall on one side only;
 both must produce the same log (results do not depend on the worker count).
 Prints, last, the 1-worker rate, the all-core rate and the speed-up.
@@ -60,20 +60,22 @@ def generations(evaluator: LocalPool, experiment: Experiment, count: int) -> tup
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--trials", type=int, default=5, help="evolution.trials for the generation rate")
+    parser.add_argument("--config", type=Path, default=CONFIG, help="the config whose generations are timed")
+    parser.add_argument("--trials", type=int, help="evolution.trials (default: the config's)")
     parser.add_argument("--generations", type=int, default=3, help="generations per round")
-    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--rounds", type=int, default=5)
     args = parser.parse_args()
     maze1_run()
 
-    overrides = {"evolution.trials": args.trials, "evolution.stop_on_success": False,
-                 "evolution.generations": args.generations + 1}
-    experiment = Experiment.from_config(load_config(CONFIG, overrides))
+    overrides = {"evolution.stop_on_success": False, "evolution.generations": args.generations + 1}
+    if args.trials is not None:
+        overrides["evolution.trials"] = args.trials
+    experiment = Experiment.from_config(load_config(args.config, overrides))
     cores = default_workers()
     best = {1: float("inf"), cores: float("inf")}
     logs = {}
     with LocalPool(experiment, 1) as one, LocalPool(experiment, cores) as many:
-        many.evaluate([("tokens", ("FORW",))], [0])  # start the pool outside the timing
+        many.evaluate([("tokens", ("FORW",)), ("tokens", ("LEFT",))], [0])  # start both workers outside the timing
         for _ in range(args.rounds):
             for workers, evaluator in ((1, one), (cores, many)):
                 seconds, episodes, logs[workers] = generations(evaluator, experiment, args.generations)
@@ -81,8 +83,9 @@ def main() -> None:
     if logs[1] != logs[cores]:
         raise SystemExit("the logs of 1 worker and of all cores differ")
     rate = {w: episodes / s for w, s in best.items()}
-    print(f"maze 1, {args.trials} trials per program, {args.generations} generations per round "
-          f"({episodes} episodes), best of {args.rounds} alternating rounds")
+    ev = experiment.config.evolution
+    print(f"{args.config.name}, {ev.trials} trials per program (up to {ev.most_trials} for those reaching the goal), "
+          f"{args.generations} generations per round ({episodes} episodes), best of {args.rounds} alternating rounds")
     print(f"episodes/s in whole generations, 1 worker: {rate[1]:.0f}")
     print(f"episodes/s in whole generations, {cores} workers: {rate[cores]:.0f}")
     print(f"speed-up {cores} workers / 1 worker: x{rate[cores] / rate[1]:.2f}")
