@@ -44,6 +44,18 @@ class DriveCalls(NamedTuple):
     set_spin: Callable[[Any, float], None]
 
 
+def clear_bias(body: pymunk.Body) -> bool:
+    """Drop the position correction the contact solver left on ``body`` for its next
+    step (Chipmunk's bias velocities, which pymunk does not expose): a position
+    update of zero length moves nothing and zeroes them. False where pymunk lacks
+    the call; the caller then needs a new body."""
+    handle = getattr(body, "_body", None)
+    if _chipmunk is None or handle is None or not hasattr(_chipmunk, "cpBodyUpdatePosition"):
+        return False
+    _chipmunk.cpBodyUpdatePosition(handle, 0.0)
+    return True
+
+
 def drive_calls(space: pymunk.Space, body: pymunk.Body, control: pymunk.Body, *, public: bool = False) -> DriveCalls:
     """Chipmunk's functions on C handles, or with ``public`` (or a pymunk without
     them) pymunk's public methods on the objects."""

@@ -49,7 +49,7 @@ from dogbot import robot
 from dogbot.maze.model import Maze
 from dogbot.robot import Observation
 from dogbot.sim.clearance import ClearanceGrid
-from dogbot.sim.drivecalls import ZERO, drive_calls, set_angle, set_position
+from dogbot.sim.drivecalls import ZERO, clear_bias, drive_calls, set_angle, set_position, set_spin, set_velocity
 from dogbot.sim.freemotion import glide
 from dogbot.sim.gait import PAPER_GAIT, GaitModel
 from dogbot.vocabulary import IDLE, SENSORS
@@ -152,25 +152,35 @@ class MazeSim:
         self._shapes: tuple[pymunk.Shape, ...] = ()
 
     def _add_robot(self) -> None:
-        """A new robot at the start pose, in place of the previous one."""
+        """The robot at rest at the start pose, with new joints, in place of the previous episode's."""
         space = self.space
         if self._robot:
             space.remove(*self._robot)  # fires `separate` for its contacts; the counts restart below
         # (Property setters called directly: pymunk routes attribute assignment
         # through a Python hook, and a new robot per episode makes many.)
-        body = pymunk.Body(robot.MASS, _MOMENT)
+        # Out of the space, a body keeps its pose, its velocities and the contact
+        # solver's last position correction (a bias velocity due at its next
+        # step); the first two are set here and the third is cleared, so the
+        # bodies are made once (a kinematic body never gets a correction). The
+        # shapes' contacts went with the removal. The joints are new every
+        # episode: Chipmunk keeps a joint's accumulated impulse to warm-start the
+        # next solve, and has no call that clears it.
+        if self._robot and clear_bias(self.body):
+            body, control = self.body, self.control
+        else:
+            body = pymunk.Body(robot.MASS, _MOMENT)
+            control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            for shape in self._shapes or self._make_shapes():
+                _set_shape_body(shape, body)
+        hull, *sensors = self._shapes
         start = self.maze.start
-        set_position(body, (start.x, start.y))
-        set_angle(body, start.heading)
-        # The shapes hold no state of their own between episodes (their contacts
-        # went with the removal), so they are made once and moved to the new body.
-        hull, *sensors = self._shapes if self._shapes else self._make_shapes()
-        for shape in (hull, *sensors):
-            _set_shape_body(shape, body)
+        for moved, heading in ((body, start.heading), (control, 0.0)):
+            set_position(moved, (start.x, start.y))
+            set_angle(moved, heading)
+            set_velocity(moved, ZERO)
+            set_spin(moved, 0.0)
         # The control body carries the gait; the joints only match velocities
         # (max_bias 0), so the robot never snaps back to where the gait "wanted" it.
-        control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        set_position(control, (start.x, start.y))
         pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
         gear = pymunk.GearJoint(control, body, 0.0, 1.0)
         for joint, force in ((pivot, DRIVE_FORCE), (gear, DRIVE_TORQUE)):

@@ -138,9 +138,13 @@ def test_shipped_and_reference_episodes_agree_in_maze_1():
     assert close >= episodes - 2
 
 
-def test_a_long_used_simulator_gives_the_trajectories_of_fresh_ones():
-    """Resets replace the robot in a space built once: nothing of an episode may
-    reach the next, or results would depend on which worker ran what before."""
+@pytest.mark.parametrize("internals", [True, False])
+def test_a_long_used_simulator_gives_the_trajectories_of_fresh_ones(internals, monkeypatch):
+    """Resets put the robot back in a space built once: nothing of an episode may
+    reach the next, or results would depend on which worker ran what before.
+    (Without pymunk's internals the bodies cannot be cleared and are made anew.)"""
+    if not internals:
+        monkeypatch.setattr(drivecalls, "_chipmunk", None)
     maze = load_maze(MAZE1)
     used = MazeSim(maze, PAPER_GAIT)
     for seed in range(8):  # a history of episodes ending against walls
