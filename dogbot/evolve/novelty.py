@@ -42,7 +42,7 @@ class NoveltyArchive:
 def novelty_scores(behaviours: np.ndarray, archive: np.ndarray, k: int) -> np.ndarray:
     """Mean distance of each behaviour to its k nearest others (population minus itself, plus archive)."""
     others = np.vstack([behaviours, archive]) if len(archive) else behaviours
-    distances = np.linalg.norm(behaviours[:, None, :] - others[None, :, :], axis=2)
+    distances = _distances(behaviours, others)
     n = len(behaviours)
     distances[np.arange(n), np.arange(n)] = np.inf  # not its own neighbour
     k = min(k, others.shape[0] - 1)
@@ -50,6 +50,19 @@ def novelty_scores(behaviours: np.ndarray, archive: np.ndarray, k: int) -> np.nd
         return np.zeros(n)
     nearest = np.partition(distances, k - 1, axis=1)[:, :k]
     return nearest.mean(axis=1)
+
+
+def _distances(points: np.ndarray, others: np.ndarray) -> np.ndarray:
+    """Euclidean distances from every point to every other, summed one coordinate at
+    a time: the numbers ``np.linalg.norm(points[:, None] - others[None], axis=2)``
+    gives, bit for bit (the same squares added in the same order), without its
+    slow reduction over a short last axis (7x the time, in a generation's
+    serial part that grows with the archive)."""
+    squares = np.zeros((len(points), len(others)))
+    for axis in range(points.shape[1]):
+        difference = points[:, axis, None] - others[None, :, axis]
+        squares += difference * difference
+    return np.sqrt(squares, out=squares)
 
 
 def _rank01(values: Sequence[float]) -> np.ndarray:

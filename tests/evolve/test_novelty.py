@@ -22,6 +22,19 @@ def test_novelty_is_mean_distance_to_k_nearest_others_and_archive():
     assert novelty_scores(points, np.empty((0, 2)), k=15).tolist() == pytest.approx([3.5, 4.0, 4.5])
 
 
+@pytest.mark.parametrize("dimensions", [2, 6])  # one maze, three mazes
+def test_novelty_scores_are_those_of_numpy_norms_bit_for_bit(dimensions):
+    """Checkpointed archives and thresholds came from these numbers: a run resumed
+    on this code continues exactly as it would have."""
+    rng = np.random.default_rng(dimensions)
+    points, archive = rng.normal(100, 60, (80, dimensions)), rng.normal(100, 60, (40, dimensions))
+    others = np.vstack([points, archive])
+    distances = np.linalg.norm(points[:, None, :] - others[None, :, :], axis=2)
+    distances[np.arange(80), np.arange(80)] = np.inf
+    expected = np.partition(distances, 4, axis=1)[:, :5].mean(axis=1)
+    assert np.array_equal(novelty_scores(points, archive, 5), expected)
+
+
 def test_archive_admits_above_threshold_and_threshold_adapts():
     selection = SelectionConfig(method="novelty", k=1, archive_threshold=2.5, archive_max_additions=1)
     archive = NoveltyArchive(2.5)
