@@ -57,6 +57,9 @@ class Evolution:
         self.evaluator = evaluator
         self.pset = make_pset(self.config.gp.typing)
         self.stopping = StoppingRule(self.validation_experiments, self.config.evolution.validation)
+        # Trees and keys carried from one generation to the next (see _parsed).
+        self._known: dict[tuple[str, ...], tuple[gp.PrimitiveTree, BehaviourKey]] = {}
+        self._bred: dict[tuple[str, ...], gp.PrimitiveTree] = {}
 
     @property
     def validation_experiments(self) -> list[Experiment]:
@@ -86,13 +89,25 @@ class Evolution:
     def _parsed(self, population: list[list[str]]) -> tuple[list[gp.PrimitiveTree], list[BehaviourKey]]:
         """Each program's tree and behaviour key. About half of a bred population
         repeats another program (reproduction's copies, operators that give a
-        parent back unchanged); equal token lists share one tree and one key,
-        which is safe because breeding never changes a tree."""
+        parent back unchanged), and the elite comes back every generation, so
+        equal token lists share one tree and one key, and a program this object
+        keyed last generation or bred is not parsed again. All of it is safe
+        because a tree is never changed once made, and equal token lists give
+        equal trees and keys wherever they came from."""
+        known, bred = self._known, self._bred
         parsed: dict[tuple[str, ...], tuple[gp.PrimitiveTree, BehaviourKey]] = {}
         for i, tokens in enumerate(population):
-            if tuple(tokens) not in parsed:
+            program = tuple(tokens)
+            if program in parsed:
+                continue
+            if program in known:
+                parsed[program] = known[program]
+                continue
+            tree = bred.get(program)
+            if tree is None:  # a program from a file or a checkpoint: parsed with every check
                 tree = self.tree(tokens, f"population[{i}]")
-                parsed[tuple(tokens)] = tree, behaviour_key(tree, self.config.gp.typing)
+            parsed[program] = tree, behaviour_key(tree, self.config.gp.typing)
+        self._known, self._bred = parsed, {}
         pairs = [parsed[tuple(tokens)] for tokens in population]
         return [tree for tree, _ in pairs], [key for _, key in pairs]
 
@@ -155,6 +170,7 @@ class Evolution:
                 config.gp.max_depth, tuple(config.gp.mutation_depth), rng,
             )
             state.population = [to_tokens(t) for t in offspring]
+            self._bred = {tuple(tokens): tree for tokens, tree in zip(state.population, offspring)}
             state.rng_state = RunState.rng_to_json(rng)
             state.generation = g + 1
         state.elapsed += time.perf_counter() - started
