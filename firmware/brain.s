@@ -209,12 +209,7 @@ released:
         brclr   PORTA,x,#BRAIN_PIN_BUTTON,released
         rts
 
-cop:
-        ldaa    #0x55
-        staa    COPRST
-        ldaa    #0xAA
-        staa    COPRST
-        rts
+        .include "cop.inc"
 
 ; ---- the gait: every phase strobed, then BUSY up, then BUSY down ----------
 play:

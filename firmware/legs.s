@@ -162,12 +162,7 @@ halt:
 1:      bsr     cop
         bra     1b
 
-cop:
-        ldaa    #0x55
-        staa    COPRST
-        ldaa    #0xAA
-        staa    COPRST
-        rts
+        .include "cop.inc"
 
 ; ---- one frame of work: strobe, watchdog, interpolation, pulse widths ------
 ; Called with X = REGS; changes X and Y.

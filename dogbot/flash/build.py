@@ -97,7 +97,9 @@ def build_program(name: str, source_dir: Path = FIRMWARE_DIR) -> Built:
         work = Path(scratch)
         # Relative names keep the S0 header free of the scratch path (reproducible).
         # strict direct mode: "*var" on an instruction without direct mode is an error, not extended.
-        _run(["m68hc11-as", "--strict-direct-mode", "-o", f"{name}.o", str(source)], work, f"{name}.s")
+        # -I: the sources share routines through .include, found beside them.
+        _run(["m68hc11-as", "--strict-direct-mode", "-I", str(source_dir), "-o", f"{name}.o", str(source)],
+             work, f"{name}.s")
         _link(name, script, work)
         _run(["m68hc11-objcopy", "-O", "srec", f"{name}.elf", f"{name}.s19"], work, f"{name}.s")
         sym = _run(["m68hc11-nm", "-n", f"{name}.elf"], work, f"{name}.s")
