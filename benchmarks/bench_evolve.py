@@ -6,9 +6,10 @@ configs/maze1.yaml``, then whole generations on 1 worker and on all cores.
 The generation rate is measured as a run spends it: ``Evolution.step`` on a
 shipped config (maze 1 by default: 3 noisy trials per program and up to 10,
 raced, for those that reach the goal), evaluation, racing, ranking and
-breeding included; ``--trials`` overrides ``evolution.trials``. The 1-worker and all-core runs alternate rounds and each
-keeps its best, so load from other processes does not fall on one side only;
-both must produce the same log (results do not depend on the worker count).
+breeding included; ``--trials`` overrides ``evolution.trials``. The 1-worker
+and all-core runs alternate rounds and each keeps its best, so load from other
+processes does not fall on one side only; both must produce the same log
+(results do not depend on the worker count).
 Prints, last, the 1-worker rate, the all-core rate and the speed-up.
 """
 
