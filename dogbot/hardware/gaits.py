@@ -36,20 +36,8 @@ from dogbot.hardware.protocol import (
     encode_word,
     primitive_frames,
 )
+from dogbot.legtables import PHASE_TABLE
 from dogbot.vocabulary import ACTIONS, IDLE
-
-F, B, S = FORWARD_SWING, BACKWARD_SWING, STOP
-
-PHASE_TABLE: Final[dict[str, tuple[tuple[int, int, int, int], ...]]] = {
-    #          LF RF LH RH
-    "FORW": ((F, B, B, F), (B, F, F, B), (S, S, S, S)),
-    "BACK": ((B, F, F, B), (F, B, B, F), (S, S, S, S)),
-    "LEFT": ((F, B, F, B), (B, F, B, F), (S, S, S, S)),
-    "RIGHT": ((B, F, B, F), (F, B, F, B), (S, S, S, S)),
-    IDLE: ((S, S, S, S),),
-}
-"""Per behaviour (and IDLE): its phases, each a code per leg in ``LEGS`` order."""
-
 
 def _words(phases: tuple[tuple[int, ...], ...]) -> tuple[int, ...]:
     return tuple(encode_word(dict(zip(LEGS, codes))) for codes in phases)

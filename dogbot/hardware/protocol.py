@@ -17,21 +17,26 @@ from __future__ import annotations
 
 from typing import Final
 
+from dogbot.legtables import (  # the leg boards' motion tables live below every layer: the twin reads them too
+    BACKWARD_SWING,
+    E_CLOCK_HZ,
+    FORWARD_SWING,
+    FRAME_CYCLES,
+    FRAME_S,
+    INVALID,
+    JOINT_LIMITS,
+    KEYFRAMES,
+    LEGS,
+    POSITION_MAX,
+    PRIMITIVES,
+    STAND,
+    STOP,
+    primitive_frames,
+)
+
 # --------------------------------------------------------------------------
 # Legs and primitive codes (the data word)
 # --------------------------------------------------------------------------
-
-LEGS: Final = ("LF", "RF", "LH", "RH")
-"""Leg names in data-word order: leg i owns data bits 2i+1:2i. The index is also
-the leg-id byte the firmware reads from EEPROM (odd id = right side = mirrored)."""
-
-STOP: Final = 0
-FORWARD_SWING: Final = 1
-BACKWARD_SWING: Final = 2
-INVALID: Final = 3
-"""Code 3 is never sent; a board that latches it runs STOP."""
-
-PRIMITIVES: Final = {STOP: "STOP", FORWARD_SWING: "FORWARD_SWING", BACKWARD_SWING: "BACKWARD_SWING"}
 
 CODE_BITS: Final = 2
 CODE_MASK: Final = 0b11
@@ -172,7 +177,6 @@ def control_byte(*, bank: int, strobe: bool) -> int:
 # Leg board: MC68HC11E9, 8 MHz crystal
 # --------------------------------------------------------------------------
 
-E_CLOCK_HZ: Final = 2_000_000
 REGS: Final = 0x1000
 """On-chip register block (INIT reset value)."""
 
@@ -184,8 +188,6 @@ JOINTS: Final = ("hip", "shoulder", "knee")
 PIN_RUNNING: Final = 0x01  # PB0, high while a primitive runs
 PIN_COMMAND_MASK: Final = 0x03  # PC1:PC0, latched into PORTCL on the STRA falling edge
 
-FRAME_CYCLES: Final = 40_000
-FRAME_S: Final = FRAME_CYCLES / E_CLOCK_HZ  # 20 ms
 HALF_FRAME_CYCLES: Final = FRAME_CYCLES // 2
 """OC5 ticks at half frame so the COP is served every 10 ms, inside the shortest COP period."""
 
@@ -195,35 +197,9 @@ WATCHDOG_S: Final = WATCHDOG_FRAMES * FRAME_S  # 1 s without a strobe -> STOP
 COP_SHORTEST_CYCLES: Final = 1 << 15
 """Shortest COP time-out (CR1:CR0 = 00): 2^15 E cycles = 16.4 ms at 2 MHz."""
 
-# Joint positions are bytes: unit 0 = 1.0 ms pulse, 250 = 2.0 ms. Degrees per unit depend on the
-# servo (most swing 90-120 deg over 1-2 ms): calibrate each joint before reading units as angles.
-POSITION_MAX: Final = 250
 PULSE_MIN_CYCLES: Final = 2_000  # 1.0 ms
 CYCLES_PER_UNIT: Final = 8  # 4 us of pulse per unit
 PULSE_MAX_CYCLES: Final = PULSE_MIN_CYCLES + CYCLES_PER_UNIT * POSITION_MAX  # 2.0 ms
-
-JOINT_LIMITS: Final = ((60, 190), (90, 180), (80, 200))
-"""Safe (low, high) position per joint, hip/shoulder/knee, in a left leg's frame.
-A right leg mirrors positions (p -> 250 - p), so its limits mirror too."""
-
-STAND: Final = (125, 110, 125)
-"""Pose at power-up and the target of STOP: hip centred, foot on the ground."""
-
-KEYFRAMES: Final = {
-    STOP: ((10, 125, 110, 125),),
-    FORWARD_SWING: ((4, 80, 160, 170), (6, 170, 160, 170), (4, 170, 110, 125)),
-    BACKWARD_SWING: ((14, 80, 110, 125),),
-}
-"""Per primitive: keyframes (frames, hip, shoulder, knee) in a left leg's frame.
-A primitive interpolates linearly from wherever the joints are to each target;
-frame k of an n-frame keyframe sits at start + (target - start) * k // n
-(the division truncates toward the start). FORWARD_SWING lifts the foot, carries
-it forward and sets it down; BACKWARD_SWING pushes it back on the ground."""
-
-
-def primitive_frames(code: int) -> int:
-    """How many frames a primitive runs (PB0 high) — the BUSY time of one phase."""
-    return sum(frames for frames, *_ in KEYFRAMES[STOP if code == INVALID else code])
 
 
 def pulse_cycles(position: int, *, right: bool) -> int:
