@@ -9,12 +9,14 @@ pydantic ``ValidationError``.
 
 from __future__ import annotations
 
+import difflib
 import json
 from pathlib import Path
 from typing import Any
 
 import pydantic
 import yaml
+from pydantic_core import PydanticCustomError
 
 from dogbot.errors import ConfigError
 
@@ -45,12 +47,41 @@ def read_json(path: str | Path, *, missing: str = MISSING) -> Any:
         raise ConfigError(f"not valid JSON (truncated?): {error}", source=path) from None
 
 
+UNKNOWN_KEY = "unknown_key"  # the error type of a key no schema field has
+
+
 class Schema(pydantic.BaseModel):
     """The base of every file schema (configs, mazes, checkpoints): unknown keys are
     errors, values are not coerced (YAML's "3" stays a string), and a validated
-    record cannot change afterwards."""
+    record cannot change afterwards.
+
+    Two rules hold for every schema, so for files and ``--set`` alike:
+
+    - a section given in part is merged over its default, so that
+      ``robot: {gait: {FORW: {turn: -0.16}}}`` keeps the default FORW step;
+    - an unknown key is reported before anything else it may have caused (a
+      misspelt required key is "unknown", not "missing"), with the closest known
+      key when there is one: ``goal.raduis: unknown key; did you mean radius?``.
+    """
 
     model_config = pydantic.ConfigDict(extra="forbid", strict=True, frozen=True)
+
+    @pydantic.model_validator(mode="before")
+    @classmethod
+    def _known_keys_over_defaults(cls, data: Any) -> Any:
+        if not isinstance(data, dict):
+            return data  # a model instance, or a wrong type pydantic reports itself
+        fields = cls.model_fields
+        for key in data:
+            if key not in fields:
+                close = difflib.get_close_matches(str(key), list(fields), n=1)
+                hint = f"; did you mean {close[0]}?" if close else ""
+                raise PydanticCustomError(UNKNOWN_KEY, "unknown key{hint}", {"key": str(key), "hint": hint})
+        merged = dict(data)
+        for name, field in fields.items():
+            if isinstance(field.default, Schema) and isinstance(data.get(name), dict):
+                merged[name] = {**field.default.model_dump(), **data[name]}  # deeper levels: by their own rule
+        return merged
 
 # What a pydantic type error expected, in a YAML user's words.
 _EXPECTED = {
@@ -140,7 +171,10 @@ def config_error_from(error: pydantic.ValidationError, source: str | Path) -> Co
     reruns. Use as ``raise config_error_from(e, path) from None``.
     """
     first = error.errors(include_url=False)[0]
-    return ConfigError(_message(first), source=source, key=key_path(tuple(first["loc"])) or None)
+    loc = tuple(first["loc"])
+    if first["type"] == UNKNOWN_KEY:  # raised by the section that holds the key: name the key itself
+        loc += (first["ctx"]["key"],)
+    return ConfigError(_message(first), source=source, key=key_path(loc) or None)
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):

@@ -19,7 +19,9 @@ def write(tmp_path, text):
     "text, key, message",
     [
         ("colour: red\n", "colour", "unknown key"),
-        ("gp: {populaton: 5}\n", "gp.populaton", "unknown key"),
+        ("gp: {populaton: 5}\n", "gp.populaton", "unknown key; did you mean population?"),
+        # The misspelt key, not the required one it leaves out: "step: missing" would mislead.
+        ("robot: {gait: {FORW: {stpe: 11, turn: 0}}}\n", "robot.gait.FORW.stpe", "unknown key; did you mean step?"),
         ("gp: {population: 0}\n", "gp.population", "must be greater than or equal to 1, got an integer (0)"),
         ("gp: {probabilities: {crossover: 0.7}}\n", "gp.probabilities", "must sum to 1, got 1.1"),
         ("robot: {gait: {FORW: {step: fast, turn: 0}}}\n", "robot.gait.FORW.step", "expected a number, got a string ('fast')"),
@@ -45,6 +47,14 @@ def test_defaults_are_the_papers(tmp_path):
     assert (config.episode.max_steps, config.episode.dead_repeats) == (100, 50)
     assert config.robot.gait.FORW.step == 12.0 and config.robot.gait.FORW.turn == -0.12306
     assert config.gp.init_depth == [2, 4] and config.gp.max_depth == 8
+
+
+def test_a_section_given_in_part_keeps_the_other_defaults(tmp_path):
+    config = load_config(write(tmp_path, "robot: {gait: {FORW: {turn: -0.16}}}\n"))
+    forw, default = config.robot.gait.FORW, load_config(write(tmp_path, "")).robot.gait.FORW
+    assert forw.turn == -0.16
+    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (12.0, 0.6, 0.03)
+    assert config.robot.gait.BACK == load_config(write(tmp_path, "")).robot.gait.BACK
 
 
 def test_cli_bad_config_is_one_line_exit_1(tmp_path):

@@ -54,6 +54,10 @@ def delete(key: str) -> Any:
     return lambda data: data.pop(key)
 
 
+def rename(section: str, key: str, new: str) -> Any:
+    return lambda data: data[section].update({new: data[section].pop(key)})
+
+
 SCHEMA_ERRORS = [
     (set_in("colour", "red"), "colour: unknown key"),
     (set_in("start.z", 1), "start.z: unknown key"),
@@ -72,6 +76,9 @@ SCHEMA_ERRORS = [
     (set_in("goal.radius", 0), "goal.radius: must be greater than 0, got an integer (0)"),
     (set_in("wall_thickness", 0), "wall_thickness: must be greater than 0, got an integer (0)"),
     (delete("goal"), "goal: missing (required)"),
+    # A misspelt key is named, with the key it was meant to be, rather than reported as the one missing.
+    (rename("goal", "radius", "raduis"), "goal.raduis: unknown key; did you mean radius?"),
+    (rename("start", "heading", "headnig"), "start.headnig: unknown key; did you mean heading?"),
 ]
 
 
