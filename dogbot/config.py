@@ -291,19 +291,18 @@ def parse_config(data: Any, source: str | Path) -> ExperimentConfig:
         raise config_error_from(error, source) from None
 
 
-def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> ExperimentConfig:
+def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
+                flags: dict[str, Any] | None = None) -> ExperimentConfig:
     """Load a config file. Maze and seed_from paths are relative to the config file;
-    ``name`` defaults to the file's stem. ``overrides`` maps dotted keys to values."""
+    ``name`` defaults to the file's stem. ``overrides`` (``--set``) and ``flags``
+    (options such as ``--generations``, which win) map dotted keys to values.
+    Every override is checked, also one that a flag replaces: a typo in ``--set``
+    is an error even when it would not matter."""
     path = Path(path)
     data, _ = read_yaml(path)
-    if isinstance(data, dict):
-        data = dict(data)
-        for dotted, value in (overrides or {}).items():
-            _set_dotted(data, dotted, value)
-    try:
-        config = parse_config(data, path)
-    except ConfigError as error:
-        raise _blame_overrides(error, overrides or {}) from None
+    config = _parse_with(data, path, overrides or {})
+    if flags:
+        config = _parse_with(data, path, {**(overrides or {}), **flags})
 
     def beside(name: str) -> str:
         return name if Path(name).is_absolute() else str(path.parent / name)
@@ -319,6 +318,17 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ex
         except ValueError as error:
             raise ConfigError(f"the file name gives the default: {error}; set name:", source=path, key="name") from None
     return config.model_copy(update=updates)
+
+
+def _parse_with(data: Any, path: Path, overrides: dict[str, Any]) -> ExperimentConfig:
+    if isinstance(data, dict):
+        data = dict(data)
+        for dotted, value in overrides.items():
+            _set_dotted(data, dotted, value)
+    try:
+        return parse_config(data, path)
+    except ConfigError as error:
+        raise _blame_overrides(error, overrides) from None
 
 
 def _blame_overrides(error: ConfigError, overrides: dict[str, Any]) -> ConfigError:

@@ -58,12 +58,8 @@ def prepare(
         return _reopen(RunFolder(Path(resume)), generations)
     assert config_file is not None
     config_file = resolve_config(config_file)  # a path, or a shipped config's name
-    extra = dict(overrides or {})
-    if seed is not None:
-        extra["seed"] = seed
-    if generations is not None:
-        extra["evolution.generations"] = generations
-    config = load_config(config_file, extra)
+    flags = {key: value for key, value in (("seed", seed), ("evolution.generations", generations)) if value is not None}
+    config = load_config(config_file, overrides, flags)
     _check_seed_sources(config, config_file)
     experiment = Experiment.from_config(config, str(config_file))
     # Everything that can fail on bad input happens before the folder exists.

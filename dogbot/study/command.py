@@ -32,14 +32,13 @@ def sweep_command(
     echo: Callable[[str], Any],
 ) -> None:
     overrides = parse_settings(settings)
-    if generations is not None:
-        overrides["evolution.generations"] = generations
+    flags = {"evolution.generations": generations} if generations is not None else {}
     folder = Path(out) if out else default_out(config_files)
     if scheduler:
         check_scheduler_address(scheduler)  # before sweep.json: a sweep that cannot start leaves nothing
     else:
         workers = capped_workers(workers, echo)
-    plan = plan_sweep(config_files, seeds, folder, overrides)
+    plan = plan_sweep(config_files, seeds, folder, overrides, flags)
     again = _same_command(config_files, seeds, folder, settings, generations, scheduler, workers)
     start_manifest(plan)
     if scheduler:

@@ -55,14 +55,17 @@ class SweepPlan:
     runs: list[PlannedRun] = field(default_factory=list)
 
 
-def plan_sweep(config_files: Sequence[str], seeds: Sequence[int], out: Path, overrides: dict[str, Any]) -> SweepPlan:
-    """Check every config and existing run folder before anything runs; one-line errors."""
+def plan_sweep(config_files: Sequence[str], seeds: Sequence[int], out: Path, overrides: dict[str, Any],
+               flags: dict[str, Any] | None = None) -> SweepPlan:
+    """Check every config and existing run folder before anything runs; one-line errors.
+    ``overrides`` come from ``--set``, ``flags`` from options such as ``--generations``, which win;
+    every run is given both (and sweep.json records both) as one set of overrides."""
     if "seed" in overrides:
         raise ConfigError("a sweep sets each run's seed; use --seeds", source="--set", key="seed")
     files: dict[str, str] = {}
     budgets: dict[str, int] = {}
     for file in map(str, map(resolve_config, config_files)):  # paths, or shipped configs' names
-        config = load_config(file, overrides)  # validates the overrides against each config too
+        config = load_config(file, overrides, flags)  # validates the overrides against each config too
         check_maze_exists(config, file)
         name = config.name  # one path component: checked by load_config
         if name in files:
@@ -70,6 +73,7 @@ def plan_sweep(config_files: Sequence[str], seeds: Sequence[int], out: Path, ove
                               source=file, key="name")
         files[name] = str(Path(file).resolve())
         budgets[name] = config.evolution.generations
+    overrides = {**overrides, **(flags or {})}
     manifest = merge_manifest(out, Manifest(files, list(seeds), overrides))
     plan = SweepPlan(out, manifest)
     # Seed-major order: a sweep stopped half way has every config at the same seeds.

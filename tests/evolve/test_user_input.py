@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import dataclasses
 import json
 import os
 import subprocess
@@ -10,9 +11,11 @@ import sys
 from pathlib import Path
 
 import pytest
+import yaml
 from click.testing import CliRunner
 
 from dogbot.cli import main
+from dogbot.sim.gait import PAPER_GAIT
 
 from .conftest import write_config
 
@@ -34,6 +37,32 @@ def test_sizes_are_bounded_and_set_values_blame_set(small_config: Path, tmp_path
     result = _evolve(str(small_config), "--out", str(tmp_path / "run"), "--set", setting)
     assert result.exit_code == 1
     assert result.output == line + "\n"
+    assert not (tmp_path / "run").exists()
+
+
+@pytest.mark.parametrize("how", ["--set", "file"])
+def test_one_gait_value_changes_that_value_and_keeps_the_others(tmp_path: Path, how: str) -> None:
+    """A section given in part is merged over its defaults, from --set as from the file."""
+    if how == "--set":
+        config, extra = write_config(tmp_path), ["--set", "robot.gait.FORW.turn=-0.16"]
+    else:
+        config, extra = write_config(tmp_path, robot__gait__FORW={"turn": -0.16}), []
+    folder = tmp_path / "run"
+    result = _evolve(str(config), "--out", str(folder), "--generations", "0", "--workers", "1", "-q", *QUICK, *extra)
+    assert result.exit_code == 0, result.output
+    stored = yaml.safe_load((folder / "config.yaml").read_text())["robot"]["gait"]
+    assert stored["FORW"] == {"step": 12.0, "turn": -0.16, "step_sd": 0.6, "turn_sd": 0.03}
+    assert {name: stored[name] for name in ("BACK", "LEFT", "RIGHT")} == {
+        name: dataclasses.asdict(PAPER_GAIT.motions[name]) for name in ("BACK", "LEFT", "RIGHT")}
+
+
+@pytest.mark.parametrize("flag", [["--generations", "0"], ["--seed", "3"]])
+def test_a_bad_set_value_is_refused_even_when_a_flag_replaces_it(small_config: Path, tmp_path: Path,
+                                                                  flag: list[str]) -> None:
+    key = "evolution.generations" if flag[0] == "--generations" else "seed"
+    result = _evolve(str(small_config), "--out", str(tmp_path / "run"), *flag, "--set", f"{key}=abc")
+    assert result.exit_code == 1
+    assert result.output == f"Error: --set: {key}: expected an integer, got a string ('abc')\n"
     assert not (tmp_path / "run").exists()
 
 

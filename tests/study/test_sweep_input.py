@@ -40,6 +40,14 @@ def test_a_name_that_is_not_one_folder_name_is_refused_by_sweep_and_evolve(tmp_p
     assert sorted(p.name for p in tmp_path.iterdir()) == ["c.yaml"]
 
 
+def test_a_bad_set_value_is_refused_even_when_generations_replaces_it(tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["sweep", MAZE1_CONFIG, "--seeds", "0", "--out", str(tmp_path / "s"),
+                                       "--generations", "1", "--set", "evolution.generations=abc"])
+    assert result.exit_code == 1
+    assert result.output == "Error: --set: evolution.generations: expected an integer, got a string ('abc')\n"
+    assert not (tmp_path / "s").exists()
+
+
 def test_a_mismatch_names_the_options_the_user_typed(configs: list[str], reference: Path) -> None:
     args = sweep_args(configs, reference, "--quiet")
     args[args.index("--generations") + 1] = "3"
