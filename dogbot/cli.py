@@ -58,17 +58,16 @@ def maze() -> None:
 
 
 @maze.command("show")
-@click.argument("maze_file", type=click.Path(dir_okay=False))
+@click.argument("maze_file", type=click.Path(dir_okay=False), metavar="MAZE_FILE|NAME")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture to write: .png, .svg, .pdf or .jpg (default: <maze>.png in the current folder).")
 @domain_errors
 def maze_show(maze_file: str, out: str | None) -> None:
-    """Draw a maze's walls, start pose and goal to a picture."""
-    from dogbot.maze.loader import load_maze
+    """Draw a maze's walls, start pose and goal to a picture.
+
+    MAZE_FILE is a maze file, or the name of a shipped one (maze1, maze2, maze3)."""
     from dogbot.viz.maze import show_maze
 
-    for warning in load_maze(maze_file).warnings:
-        click.echo(f"Warning: {maze_file}: {warning}", err=True)
-    written = show_maze(maze_file, out)
+    written = show_maze(maze_file, out, warn=lambda line: click.echo(line, err=True))
     click.echo(f"wrote {written}")
 
 

@@ -27,23 +27,45 @@ def shipped(folder: str) -> Path:
     return Path(__file__).resolve().parents[1] / folder
 
 
-def shipped_configs() -> list[str]:
-    """The shipped configs' names, e.g. ``maze1`` and ``paper/maze1``."""
-    root = shipped("configs")
+def shipped_names(folder: str) -> list[str]:
+    """The names of the YAML files shipped in ``folder``, e.g. ``maze1`` and ``paper/maze1``."""
+    root = shipped(folder)
     return sorted(path.relative_to(root).with_suffix("").as_posix() for path in root.rglob("*.yaml"))
 
 
-def resolve_config(name: str | Path) -> Path:
-    """A config file path as given, or, when no such file exists and it is a relative
-    name (``maze1``, ``maze1.yaml``, ``paper/maze1``), the shipped config of that name."""
+# What a file of each named folder is, in an error's words.
+_KINDS = {"configs": "config", "mazes": "maze"}
+
+
+def resolve_shipped(folder: str, name: str | Path) -> Path:
+    """A file path as given, or, when no such file exists and it is a relative name
+    (``maze1``, ``maze1.yaml``, ``paper/maze1``), the file of that name shipped in
+    ``folder`` (``configs`` or ``mazes``). Every command that takes a config or a
+    maze resolves it here."""
     path = Path(name)
     if path.exists() or path.is_absolute():
         return path
-    candidate = shipped("configs") / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
+    candidate = shipped(folder) / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
     if candidate.is_file():
         return candidate
-    raise ConfigError(f"no such config file, and no shipped config of that name "
-                      f"(shipped: {', '.join(shipped_configs())})", source=name)
+    kind = _KINDS[folder]
+    raise ConfigError(f"no such {kind} file, and no shipped {kind} of that name "
+                      f"(shipped: {', '.join(shipped_names(folder))})", source=name)
+
+
+def resolve_config(name: str | Path) -> Path:
+    return resolve_shipped("configs", name)
+
+
+def resolve_maze(name: str | Path) -> Path:
+    return resolve_shipped("mazes", name)
+
+
+def installed(path: str | Path) -> bool:
+    """Whether ``path`` lies in the installed package's shipped files (a wheel's site-packages),
+    where nothing may be written (a checkout's own folders are the user's to write in)."""
+    packaged = Path(str(importlib.resources.files("dogbot") / "_shipped"))
+    return packaged.is_dir() and Path(path).resolve().is_relative_to(packaged.resolve())
 
 
 def init_examples(directory: str | Path) -> tuple[list[Path], list[Path]]:

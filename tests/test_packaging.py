@@ -61,6 +61,35 @@ def test_a_shipped_config_resolves_by_name_and_finds_its_maze(tmp_path: Path, mo
     assert (tmp_path / "run" / "maze.yaml").read_bytes() == (REPO / "mazes" / "maze1.yaml").read_bytes()
 
 
+def test_a_shipped_staged_config_points_to_init_not_into_the_installed_package(
+        tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    installed = tmp_path / "site-packages" / "dogbot"
+    for folder in ("configs", "mazes"):
+        shutil.copytree(REPO / folder, installed / "_shipped" / folder)
+    monkeypatch.setattr(resources.importlib.resources, "files", lambda package: installed)
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(main, ["evolve", "maze3-staged"])
+    config = installed / "_shipped" / "configs" / "maze3-staged.yaml"
+    hall = installed / "_shipped" / "runs" / "maze1-stage" / "hall_of_fame.json"
+    assert result.exit_code == 1
+    assert result.output == (f"Error: {config}: init.seed_from[0]: {hall} does not exist: it is written by an earlier "
+                             "run; a shipped config cannot use runs inside the installed package; copy the examples "
+                             "with dogbot init DIR, then in DIR run: dogbot evolve CONFIG --out runs/maze1-stage, "
+                             "then dogbot evolve configs/maze3-staged.yaml\n")
+    assert not (tmp_path / "runs").exists() and not (installed / "_shipped" / "runs").exists()
+
+
+@pytest.mark.parametrize("folder, name, kind", [("configs", "maze1", "config"), ("mazes", "maze2", "maze")])
+def test_one_resolver_finds_shipped_configs_and_mazes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch,
+                                                      folder: str, name: str, kind: str) -> None:
+    monkeypatch.chdir(tmp_path)
+    assert resources.resolve_shipped(folder, name) == REPO / folder / f"{name}.yaml"
+    (tmp_path / f"{name}.yaml").write_text("mine")  # a file of that name here comes first
+    assert resources.resolve_shipped(folder, f"{name}.yaml") == Path(f"{name}.yaml")
+    with pytest.raises(ConfigError, match=rf"^nope: no such {kind} file, and no shipped {kind} of that name \(shipped: "):
+        resources.resolve_shipped(folder, "nope")
+
+
 def test_init_copies_the_examples_and_keeps_what_is_there(tmp_path: Path) -> None:
     (tmp_path / "p" / "configs").mkdir(parents=True)
     (tmp_path / "p" / "configs" / "maze1.yaml").write_text("mine")

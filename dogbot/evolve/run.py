@@ -21,7 +21,7 @@ from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.programfile import split_spec
-from dogbot.resources import resolve_config
+from dogbot.resources import installed, resolve_config, shipped
 from dogbot.validation import config_error_from
 from dogbot.viz.run import fitness_plot, path_plot
 
@@ -81,12 +81,17 @@ def _check_seed_sources(config: ExperimentConfig, config_file: str | Path) -> No
     """A seed_from file that does not exist yet is the output of a run still to be made: say which key and what to do."""
     for i, spec in enumerate(config.init.seed_from):
         path, _ = split_spec(spec)
-        if not path.exists():
-            raise ConfigError(
-                f"{path} does not exist: it is written by an earlier run; run that first "
-                f"(dogbot evolve CONFIG --out {path.parent})",
-                source=config_file, key=f"init.seed_from[{i}]",
-            )
+        if path.exists():
+            continue
+        if installed(path):  # a shipped config of a wheel: its runs would go into site-packages
+            root = shipped("configs").parent.resolve()  # what dogbot init copies, laid out the same
+            run, config = path.parent.relative_to(root), Path(config_file).resolve().relative_to(root)
+            what = (f"a shipped config cannot use runs inside the installed package; copy the examples with "
+                    f"dogbot init DIR, then in DIR run: dogbot evolve CONFIG --out {run}, then dogbot evolve {config}")
+        else:
+            what = f"run that first (dogbot evolve CONFIG --out {path.parent})"
+        raise ConfigError(f"{path} does not exist: it is written by an earlier run; {what}",
+                          source=config_file, key=f"init.seed_from[{i}]")
 
 
 def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:

@@ -20,7 +20,7 @@ from matplotlib.collections import PolyCollection
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle, FancyArrow, Polygon
 
-from dogbot.atomic import write_bytes
+from dogbot.atomic import check_target, write_bytes
 from dogbot.errors import OutputError
 from dogbot.maze.model import Maze, Wall
 from dogbot.robot import HULL, SENSOR_SEGMENTS, Pose
@@ -135,8 +135,10 @@ PICTURE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf", ".jpg": "jpeg", 
 
 
 def picture_format(out: str | Path, extra: tuple[str, ...] = ()) -> str:
-    """The format ``out``'s extension names; an extension we cannot write is a one-line error
-    (never PNG bytes under a .bmp name). ``extra``: further extensions the caller handles."""
+    """The format ``out``'s extension names; an extension we cannot write, or a target that is
+    not a regular file, is a one-line error (never PNG bytes under a .bmp name). ``extra``:
+    further extensions the caller handles. Commands call it on their outputs before any work."""
+    check_target(out)
     suffix = Path(out).suffix.lower()
     if suffix in extra:
         return suffix[1:]

@@ -2,21 +2,29 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 from dogbot.maze.loader import load_maze
+from dogbot.resources import resolve_maze
 from dogbot.robot import Pose
-from dogbot.viz.draw import START_COLOUR, draw_maze, draw_robot, new_figure, save_png
+from dogbot.viz.draw import START_COLOUR, draw_maze, draw_robot, new_figure, picture_format, save_png
 
 
-def show_maze(maze_file: str | Path, out: str | Path | None = None) -> Path:
-    """Draw a maze file to a picture (default: ``<maze name>.png`` in the current folder,
-    never beside the maze, which may be the installed or checked-out one); return the path written."""
-    maze = load_maze(maze_file)
+def show_maze(maze_file: str | Path, out: str | Path | None = None, warn: Callable[[str], object] = print) -> Path:
+    """Draw a maze file, or a shipped maze named (``maze1``), to a picture (default:
+    ``<maze name>.png`` in the current folder, never beside the maze, which may be the
+    installed or checked-out one); return the path written. ``warn`` gets the maze's warnings."""
+    path = resolve_maze(maze_file)
+    out = Path(f"{path.stem}.png") if out is None else Path(out)
+    picture_format(out)  # refused before the maze is read
+    maze = load_maze(path)
+    for warning in maze.warnings:
+        warn(f"Warning: {maze_file}: {warning}")
     figure, ax = new_figure()
     draw_maze(ax, maze)
     draw_robot(ax, maze.start, alpha=0.35)
-    return save_png(figure, Path(f"{Path(maze_file).stem}.png") if out is None else out)
+    return save_png(figure, out)
 
 
 def sensor_layout_figure(out: str | Path) -> Path:

@@ -65,6 +65,30 @@ def test_maze_show_bad_maze_is_one_line_and_exit_1(make_maze: MakeMaze) -> None:
     assert not path.with_suffix(".png").exists()
 
 
+def test_maze_show_takes_a_shipped_mazes_name(tmp_path: Path, monkeypatch) -> None:
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(main, ["maze", "show", "maze1"])
+    assert result.exit_code == 0, result.output
+    assert result.output == "wrote maze1.png\n" and (tmp_path / "maze1.png").read_bytes().startswith(PNG)
+    result = CliRunner().invoke(main, ["maze", "show", "maze9"])
+    assert result.exit_code == 1
+    assert result.output == "Error: maze9: no such maze file, and no shipped maze of that name (shipped: maze1, maze2, maze3)\n"
+
+
+def test_maze_show_refuses_the_picture_before_reading_the_maze(make_maze: MakeMaze, tmp_path: Path) -> None:
+    path = make_maze(start={"x": 300, "y": 30, "heading": 90})  # a bad maze: the picture's error comes first
+    result = CliRunner().invoke(main, ["maze", "show", str(path), "-o", str(tmp_path / "m.gif")])
+    assert result.exit_code == 1
+    assert result.output == f"Error: {tmp_path / 'm.gif'}: cannot write a .gif picture; use one of .png, .svg, .pdf, .jpg, .jpeg\n"
+
+
+def test_maze_show_names_a_misspelt_key_and_its_close_match(make_maze: MakeMaze) -> None:
+    path = make_maze(goal={"x": 200, "y": 200, "raduis": 25})
+    result = CliRunner().invoke(main, ["maze", "show", str(path)])
+    assert result.exit_code == 1
+    assert result.output == f"Error: {path}: goal.raduis: unknown key; did you mean radius?\n"
+
+
 def test_touching_sensors_are_highlighted() -> None:
     _, ax = new_figure()
     draw_robot(ax, Pose(50, 50, 1.0), (True, False, False, True, False, False))
