@@ -203,7 +203,7 @@ def flash_legs(port, leg, baud, retries, enable_cop, build_only, out) -> None:  
                    "With --build-only: directory for brain.s19.")
 @domain_errors
 def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:  # type: ignore[no-untyped-def]
-    """Build the brain image for BEST (best.json or hall_of_fame.json#N) and flash the brain board."""
+    """Build the brain image for BEST (best.json, hall_of_fame.json#N counted from 0, or a run folder) and flash the brain board."""
     from dogbot.brain.flash import flash_brain as run_flash
 
     if build_only and not out:
@@ -219,6 +219,8 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
 @click.option("--port", help="Run on the robot: /dev/parportN, 'sim' for the virtual robot, "
               "'brain-sim' for the brain board's image in the emulator.")
 @click.option("--seed", type=click.IntRange(min=0), help="Noise seed (default: the seed stored with the program).")
+@click.option("--maze", type=click.Path(dir_okay=False), metavar="FILE|NAME",
+              help="Replay in this maze, a file or a shipped maze's name (default: the program's own, beside BEST).")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture of the path: .png, .svg, .pdf, .jpg, or .gif for an animation.")
 @click.option("--steps", type=click.IntRange(min=1), help="Override the episode's step limit.")
 @click.option("--show", is_flag=True, help="Animate the episode in a window (needs a display).")
@@ -226,25 +228,30 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
               help="With --port sim: times faster than real time (0: no waiting).")
 @click.option("--trace", type=click.Path(dir_okay=False), help="With --port sim: append each latched word to this file.")
 @domain_errors
-def replay(best, port, seed, out, steps, show, sim_speed, trace) -> None:  # type: ignore[no-untyped-def]
-    """Replay BEST (best.json or hall_of_fame.json#N) in the simulator or on the robot."""
+def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None:  # type: ignore[no-untyped-def]
+    """Replay BEST (best.json, hall_of_fame.json#N counted from 0, or a run folder) in the simulator or on the robot."""
     from dogbot.replay import replay as run_replay
 
     if trace and port != "sim":
         raise click.UsageError("--trace needs --port sim")
-    run_replay(best, port=port, seed=seed, out=out, steps=steps, show=show, sim_speed=sim_speed, trace=trace, echo=click.echo)
+    run_replay(best, port=port, seed=seed, maze=maze, out=out, steps=steps, show=show, sim_speed=sim_speed, trace=trace,
+               echo=click.echo)
 
 
 @main.command()
 @click.argument("best", metavar="BEST|FILE#N")
 @click.option("--trials", type=click.IntRange(min=1), help="Episodes per maze (default: the run's evolution.validation.trials, 100).")
-@click.option("--maze", "mazes", multiple=True, type=click.Path(dir_okay=False), help="Validate in this maze (repeatable; default: the program's own).")
+@click.option("--maze", "mazes", multiple=True, type=click.Path(dir_okay=False), metavar="FILE|NAME",
+              help="Validate in this maze, a file or a shipped maze's name (repeatable; default: the program's own).")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. robot.gait.FORW.turn=-0.16.")
-@click.option("--out", "-o", type=click.Path(dir_okay=False), help="Draw the fan of all episodes' paths to this PNG.")
+@click.option("--out", "-o", type=click.Path(dir_okay=False),
+              help="Draw the fan of all episodes' paths to this picture: .png, .svg, .pdf or .jpg.")
 @click.option("--workers", type=click.IntRange(min=1), help="Episode processes (default 1; the numbers do not change).")
 @domain_errors
 def validate(best, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
-    """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing."""
+    """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing.
+
+    BEST is a best.json, hall_of_fame.json#N (entries counted from 0) or a run folder."""
     from dogbot.evolve.validate_command import validate_command
 
     validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, echo=click.echo)

@@ -31,6 +31,8 @@ Loading never evaluates anything: tokens are parsed against the primitive set.
 
 from __future__ import annotations
 
+import hashlib
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -43,8 +45,10 @@ from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError
 from dogbot.gp.primitives import TYPINGS, make_pset
 from dogbot.gp.tokens import from_tokens
+from dogbot.maze.loader import load_maze
+from dogbot.resources import resolve_maze
 from dogbot.sim.simulator import MODEL_VERSION
-from dogbot.validation import config_error_from, read_json
+from dogbot.validation import config_error_from, read_bytes, read_json, read_yaml
 
 SCHEMA_VERSION = 2
 READABLE_VERSIONS = (1, 2)  # 1 has no validation block; nothing else changed
@@ -98,6 +102,31 @@ class LoadedProgram:
     source: str
     note: str | None = None  # one line for the user, e.g. about an older record
 
+    @property
+    def file(self) -> str:
+        """The record's file: ``source`` without its ``#N``."""
+        return self.source.partition("#")[0]
+
+    def maze_config(self, mazes: Sequence[str | Path] = ()) -> ExperimentConfig:
+        """The config to run the program with: in ``mazes`` (files or shipped names), or in the
+        maze(s) beside the record, which must be the one the program was evolved on."""
+        if mazes:
+            files = [str(resolve_maze(m)) for m in mazes]
+            # Other mazes: the record's sha256 belongs to its own.
+            return self.config.model_copy(update={"maze": files[0] if len(files) == 1 else files, "maze_sha256": None})
+        own = self.record.get("maze")
+        name = own.get("name") if isinstance(own, dict) else None
+        path = Path(self.config.maze_files()[0])
+        if not path.is_file():
+            what = f"the program was evolved on {name}: put its maze file there" if name else "put its maze file there"
+            raise ConfigError(f"{path}: no such maze file; {what}, or give --maze", source=self.file, key="config.maze")
+        if name and own.get("sha256") != hashlib.sha256(read_bytes(path)).hexdigest():
+            here = load_maze(path).name
+            if here != name:  # the same maze edited is the sha check's "has changed" (Experiment.from_config)
+                raise ConfigError(f"{path} is {here}, but the program was evolved on {name}: put {name}'s maze file "
+                                  "there, or give --maze", source=self.file, key="maze.name")
+        return self.config
+
 
 def old_record_note(source: str, record: dict[str, Any]) -> str | None:
     """The note for a record written before validation blocks, else None."""
@@ -106,15 +135,38 @@ def old_record_note(source: str, record: dict[str, Any]) -> str | None:
     return None
 
 
+BEST = "best.json"  # the program a run folder stands for
+
+
 def split_spec(spec: str | Path) -> tuple[Path, int | None]:
-    """``FILE`` or ``FILE#N``: the file, and the entry number if one is given."""
+    """``FILE``, ``FILE#N`` or a run folder (its best.json): the file, and the entry number if one is given."""
     text = str(spec)
+    name, index = text, None
     if "#" in text:
-        name, _, index = text.rpartition("#")
-        if not index.isdigit():
-            raise ConfigError(f"entry number must be a non-negative integer, got {index!r}", source=name)
-        return Path(name), int(index)
-    return Path(text), None
+        name, _, number = text.rpartition("#")
+        if not number.isdigit():
+            raise ConfigError(f"entry number must be a non-negative integer, got {number!r}", source=name)
+        index = int(number)
+    path = Path(name)
+    if path.is_dir():
+        path = path / BEST
+        if not path.is_file():
+            raise ConfigError(f"a folder without {BEST}: not a run folder, or its run has not finished generation 0",
+                              source=name)
+    return path, index
+
+
+def _read_records(path: Path) -> list[tuple[str, dict[str, Any]]]:
+    """The program records of a best.json or hall_of_fame.json; a YAML file is named for what it is."""
+    if path.suffix.lower() in (".yaml", ".yml"):
+        data, _ = read_yaml(path)
+        if isinstance(data, dict) and "maze" in data:
+            raise ConfigError(f"a config, not a program: evolve one with dogbot evolve {path}, then give its run folder "
+                              f"or {BEST}", source=path)
+        what = "a maze, not a program (give it with --maze)" if isinstance(data, dict) and "start" in data else \
+            "YAML, not a program"
+        raise ConfigError(f"{what}; a program is a {BEST}, hall_of_fame.json#N or a run folder", source=path)
+    return _records(path, read_json(path))
 
 
 def _records(path: Path, data: Any) -> list[tuple[str, dict[str, Any]]]:
@@ -165,23 +217,25 @@ def _entry(path: Path, records: list[tuple[str, dict[str, Any]]], index: int) ->
         raise ConfigError(f"a best.json holds one program (#0, or no #); #{index} picks an entry of a hall_of_fame.json",
                           source=path)
     if index >= len(records):
-        raise ConfigError(f"entry {index} does not exist (the file has {len(records)})", source=path)
+        raise ConfigError(f"entry {index} does not exist: the file has {len(records)}, numbered from 0 "
+                          f"(#0 to #{len(records) - 1})", source=path)
     return records[index]
 
 
 def load_program(spec: str | Path) -> LoadedProgram:
     """Load ``best.json``, a hall of fame (its best entry) or ``hall_of_fame.json#N``."""
     path, index = split_spec(spec)
-    records = _records(path, read_json(path))
+    records = _read_records(path)
     prefix, record = _entry(path, records, index or 0)
     tree, config = _parse_record(path, prefix, record, None)
-    return LoadedProgram(record, tree, config, str(spec), old_record_note(str(spec), record))
+    source = str(path) + (f"#{index}" if index is not None else "")  # a run folder: its best.json
+    return LoadedProgram(record, tree, config, source, old_record_note(source, record))
 
 
 def load_seed_programs(spec: str | Path, typing: str, max_depth: int) -> list[gp.PrimitiveTree]:
     """Every program of a best.json or hall of fame, parsed for ``typing`` (staged evolution)."""
     path, index = split_spec(spec)
-    records = _records(path, read_json(path))
+    records = _read_records(path)
     if index is not None:
         records = [_entry(path, records, index)]
     trees = []

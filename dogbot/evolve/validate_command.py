@@ -10,7 +10,6 @@ with: the simulator-to-robot error), ``--out`` draws the fan of its paths.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from pathlib import Path
 from typing import Any
 
 from dogbot.config import parse_settings, with_overrides
@@ -20,6 +19,7 @@ from dogbot.gp.controller import behaviour_key
 from dogbot.interrupt import deferred_interrupts
 from dogbot.maze.model import Maze
 from dogbot.programfile import load_program
+from dogbot.viz.draw import picture_format
 from dogbot.viz.fan import FanPanel, fan_plot
 
 
@@ -33,18 +33,16 @@ def validate_command(
     workers: int | None = None,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
+    if out is not None:
+        picture_format(out)  # refused before the episodes run, not after
     loaded = load_program(spec)
     if loaded.note:
         echo(loaded.note)
     overrides = parse_settings(settings)
-    config = with_overrides(loaded.config, overrides, "--set") if overrides else loaded.config
-    if mazes:
-        # Another maze: the record's sha256 belongs to its own maze.
-        configs = [config.model_copy(update={"maze": str(Path(m)), "maze_sha256": None}) for m in mazes]
-        experiments = [Experiment.from_config(c, source=m) for c, m in zip(configs, mazes)]
-    else:
-        # Every maze of the record's run, each on its own.
-        experiments = Experiment.from_config(config, loaded.source.partition("#")[0], "config.").per_maze()
+    config = loaded.maze_config(mazes)
+    config = with_overrides(config, overrides, "--set") if overrides else config
+    # Every maze, each on its own.
+    experiments = Experiment.from_config(config, loaded.file, "config.").per_maze()
     settings_ = config.evolution.validation
     n = trials or settings_.trials
     key = behaviour_key(loaded.tree, loaded.record["typing"])

@@ -53,6 +53,7 @@ def replay(
     *,
     port: str | None = None,
     seed: int | None = None,
+    maze: str | Path | None = None,
     out: str | Path | None = None,
     steps: int | None = None,
     show: bool = False,
@@ -60,13 +61,14 @@ def replay(
     trace: str | Path | None = None,
     echo: Echo = print,
 ) -> ReplayOutcome:
-    """Replay the program ``spec`` (``best.json`` or ``hall_of_fame.json#N``)."""
+    """Replay the program ``spec`` (``best.json``, ``hall_of_fame.json#N`` or a run folder),
+    in its own maze or in ``maze`` (a file or a shipped maze's name)."""
     if out is not None:
         picture_format(out, extra=(".gif",))  # refused before the episode runs, not after
     loaded = load_program(spec)
     if loaded.note:
         echo(loaded.note)
-    experiment = _experiment(loaded.config, steps, loaded.source.partition("#")[0], "config.")
+    experiment = _experiment(loaded.maze_config([maze] if maze else []), steps, loaded.file, "config.")
     controller = EchoingController(controller_for(behaviour_key(loaded.tree, loaded.record["typing"])), echo)
     stored_seed = loaded.record.get("seed")
     seed = stored_seed if seed is None else seed
@@ -116,8 +118,10 @@ def replay(
     fitness = experiment.fitness(result) if known else None
     for line in terms_text(result, fitness if fitness is not None else math.nan, known):
         echo(line)
-    # The stored fitness belongs to the stored seed and the stored step limit.
-    same_episode = seed == stored_seed and steps in (None, loaded.config.episode.max_steps)
+    # The stored fitness belongs to the stored seed, the stored step limit and the program's own maze.
+    own = loaded.record.get("maze")
+    same_maze = maze is None or (isinstance(own, dict) and own.get("sha256") == experiment.maze.sha256)
+    same_episode = seed == stored_seed and steps in (None, loaded.config.episode.max_steps) and same_maze
     stored = loaded.record.get("episode_fitness") if same_episode else None
     if stored is not None and fitness is not None:
         verdict = "reproduces" if fitness == stored else f"DIFFERS from ({fitness - stored:+.6g})"

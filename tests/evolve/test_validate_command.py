@@ -1,6 +1,7 @@
 """``dogbot validate`` on a real best.json: the numbers, workers, --set, --maze, the fan, old records."""
 
 import json
+import re
 
 import pytest
 from click.testing import CliRunner
@@ -48,6 +49,28 @@ def test_several_mazes_get_a_row_each_and_a_total(best_file):
     lines = output.splitlines()
     assert [line.split(":")[0] for line in lines[1:4]] == ["maze1", "maze2", "all mazes"]
     assert "/8 reach the goal" in lines[3] and "on every maze" in lines[4]
+
+
+def test_a_shipped_mazes_name_and_a_run_folder_are_taken(best_file):
+    code, output = validate(best_file.parent, "--trials", "2", "--maze", "maze2")
+    assert code == 0, output
+    lines = output.splitlines()
+    assert lines[0] == f"validating {best_file}: 2 fresh episodes per maze"
+    assert re.match(r"maze2: [012]/2 reach the goal", lines[1]) and len(lines) == 3  # one maze, then the verdict
+
+
+def test_an_unwritable_fan_is_refused_before_any_episode(best_file, tmp_path, monkeypatch):
+    from dogbot.evolve import validate_command as module
+
+    monkeypatch.setattr(module, "validate", lambda *a, **k: pytest.fail("episodes ran before the output was checked"))
+    code, output = validate(best_file, "--out", tmp_path / "fan.gif")
+    assert code == 1
+    assert output == f"Error: {tmp_path / 'fan.gif'}: cannot write a .gif picture; use one of .png, .svg, .pdf, .jpg, .jpeg\n"
+
+
+def test_the_fan_help_names_every_format():
+    result = CliRunner().invoke(main, ["validate", "--help"])
+    assert ".png, .svg, .pdf or .jpg" in " ".join(result.output.split())
 
 
 def test_a_changed_gait_changes_the_episodes(best_file, tmp_path):

@@ -40,3 +40,69 @@ def test_an_unknown_picture_extension_is_refused_before_the_episode(best_json: P
     result = CliRunner().invoke(main, ["replay", str(best_json), "-o", str(out)])
     assert result.exit_code == 1
     assert result.output == f"Error: {out}: cannot write a .bmp picture; use one of .png, .svg, .pdf, .jpg, .jpeg, .gif\n"
+
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def _replay(*args: object):  # type: ignore[no-untyped-def]
+    return CliRunner().invoke(main, ["replay", *map(str, args)])
+
+
+def test_a_run_folder_stands_for_its_best_json(best_json: Path) -> None:
+    result = _replay(best_json.parent)
+    assert result.exit_code == 0, result.output
+    assert f"replaying {best_json} on the simulator" in result.output
+    assert "reproduces the stored episode fitness" in result.output
+    empty = best_json.parent / "empty"
+    empty.mkdir()
+    result = _replay(empty)
+    assert result.exit_code == 1
+    assert result.output == f"Error: {empty}: a folder without best.json: not a run folder, or its run has not finished generation 0\n"
+
+
+def test_a_best_json_out_of_its_folder_asks_for_its_maze(best_json: Path, tmp_path: Path) -> None:
+    copy = tmp_path / "best.json"
+    shutil.copy(best_json, copy)
+    result = _replay(copy)
+    assert result.exit_code == 1
+    assert result.output == (f"Error: {copy}: config.maze: {tmp_path / 'maze.yaml'}: no such maze file; the program was "
+                             "evolved on maze1: put its maze file there, or give --maze\n")
+    for maze in ("maze1", REPO / "mazes" / "maze1.yaml"):  # a shipped name or a file
+        result = _replay(copy, "--maze", maze)
+        assert result.exit_code == 0, result.output
+        assert "reproduces the stored episode fitness" in result.output  # the same maze: the same episode
+
+
+def test_a_program_beside_another_maze_names_both(best_json: Path, tmp_path: Path) -> None:
+    shutil.copy(best_json, tmp_path / "best.json")
+    shutil.copy(REPO / "mazes" / "maze2.yaml", tmp_path / "maze.yaml")
+    result = _replay(tmp_path / "best.json")
+    assert result.exit_code == 1
+    assert result.output == (f"Error: {tmp_path / 'best.json'}: maze.name: {tmp_path / 'maze.yaml'} is maze2, but the "
+                             "program was evolved on maze1: put maze1's maze file there, or give --maze\n")
+    result = _replay(tmp_path / "best.json", "--maze", "maze2")
+    assert result.exit_code == 0, result.output
+    assert "the stored episode fitness" not in result.output  # another maze: nothing to compare with
+
+
+@pytest.mark.parametrize("file, says", [
+    ("configs/maze1.yaml", "a config, not a program: evolve one with dogbot evolve {path}, then give its run folder "
+                           "or best.json"),
+    ("mazes/maze1.yaml", "a maze, not a program (give it with --maze); a program is a best.json, hall_of_fame.json#N "
+                         "or a run folder"),
+])
+def test_a_yaml_file_is_named_for_what_it_is(file: str, says: str) -> None:
+    path = REPO / file
+    result = _replay(path)
+    assert result.exit_code == 1
+    assert result.output == f"Error: {path}: {says.format(path=path)}\n"
+
+
+def test_an_entry_number_out_of_range_says_entries_count_from_0(best_json: Path) -> None:
+    hall = best_json.parent / "hall_of_fame.json"
+    entries = len(json.loads(hall.read_text())["entries"])
+    result = _replay(f"{hall}#{entries}")
+    assert result.exit_code == 1
+    assert result.output == (f"Error: {hall}: entry {entries} does not exist: the file has {entries}, numbered from 0 "
+                             f"(#0 to #{entries - 1})\n")
