@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,6 +14,7 @@ from dogbot.hardware.link import Link, WallClock
 from dogbot.hardware.robot_body import HardwareBody
 from dogbot.hardware.virtual_board import SimClock, VirtualBoard
 from dogbot.sim.simulator import MazeSim
+from dogbot.words import either
 
 SIM_PORT = "sim"
 
@@ -39,13 +40,15 @@ def open_robot(
     *,
     sim_speed: float = 1.0,
     trace: str | Path | None = None,
+    also: Sequence[str] = (),
 ) -> Iterator[Robot]:
     """The robot on ``port``, released (and its trace closed) however the block ends.
 
     ``make_sim`` builds the virtual robot's simulated body (``--port sim`` only);
     ``sim_speed`` is how much faster than real time the virtual robot runs (0:
     no waiting at all); ``trace`` is a file the virtual board appends each
-    latched word to, as it happens (a live log, so not written atomically).
+    latched word to, as it happens (a live log, so not written atomically);
+    ``also``: the other ports the caller takes (``brain-sim``), named when a port is not there.
     """
     trace_file: TextIO | None = open(trace, "a", encoding="utf-8", buffering=1) if trace else None  # noqa: SIM115
     try:
@@ -61,9 +64,17 @@ def open_robot(
             finally:
                 board.close()
         else:
-            from dogbot.hardware.ppdev import PpdevPort
+            from dogbot.hardware.ppdev import PARPORT, NoSuchPort, PpdevPort, is_parport
 
-            with PpdevPort.open(port) as device:
+            try:
+                device = PpdevPort.open(port)
+            except NoSuchPort as error:
+                if is_parport(port):
+                    raise
+                # Most likely a typo of a port name: say which names there are.
+                raise NoSuchPort(f"{error.message}; --port takes {either([f'{PARPORT}N', SIM_PORT, *also])}",
+                                 source=port) from None
+            with device:
                 yield Robot(HardwareBody(Link(device, WallClock(), port)), port)
     finally:
         if trace_file is not None:

@@ -58,6 +58,17 @@ PPEXCL = _io(PP_IOCTL, 0x8F)
 Ioctl = Callable[..., Any]
 
 
+PARPORT = "/dev/parport"  # ppdev's devices: /dev/parport0, /dev/parport1, ...
+
+
+def is_parport(path: str) -> bool:
+    return path.startswith(PARPORT)
+
+
+class NoSuchPort(HardwareError):
+    """The device named is not there."""
+
+
 class PpdevPort:
     """One claimed parallel port. ``open`` turns every way it can fail into one HardwareError line."""
 
@@ -80,7 +91,9 @@ class PpdevPort:
         try:
             fd = opener(path, os.O_RDWR)
         except FileNotFoundError:
-            raise HardwareError("no such port (is the ppdev module loaded? try: sudo modprobe ppdev)", source=path) from None
+            # The module hint only where ppdev would make the device: another name is a typo, not a driver.
+            hint = " (is the ppdev module loaded? try: sudo modprobe ppdev)" if is_parport(path) else ""
+            raise NoSuchPort(f"no such port{hint}", source=path) from None
         except PermissionError:
             raise HardwareError("permission denied (add yourself to the lp group, then log in again)", source=path) from None
         except OSError as error:

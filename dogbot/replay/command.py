@@ -108,7 +108,7 @@ def replay(
             from dogbot.hardware.connect import open_robot
 
             # Open first: a missing or busy port is one line, before any episode output.
-            with open_robot(port, experiment.make_body, sim_speed=sim_speed, trace=trace) as robot:
+            with open_robot(port, experiment.make_body, sim_speed=sim_speed, trace=trace, also=[BRAIN_SIM_PORT]) as robot:
                 bodies.append(robot.body)
                 start()
                 result = experiment.run(controller, seed, body=robot.body, referee=robot.referee)

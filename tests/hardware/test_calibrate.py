@@ -147,3 +147,10 @@ def test_radians_with_a_port_is_a_usage_error(tmp_path: Path) -> None:
     assert result.exit_code == 2
     assert result.output.strip() == "Error: --port records headings in degrees; drop --radians"
     assert not (tmp_path / "obs.csv").exists()  # refused before any cycle ran
+
+
+def test_a_port_that_is_not_there_lists_the_ports_calibrate_takes(tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["calibrate", str(tmp_path / "obs.csv"), "--port", "simulator"])
+    assert result.exit_code == 1
+    assert result.output == "Error: simulator: no such port; --port takes /dev/parportN or sim\n"
+    assert not (tmp_path / "obs.csv").exists()
