@@ -144,8 +144,8 @@ def sweep(config_files, seeds, out, workers, settings, generations, scheduler, q
 
 @main.command()
 @click.argument("directories", metavar="DIR...", nargs=-1, required=True, type=click.Path(file_okay=False, exists=True))
-@click.option("--out", "-o", type=click.Path(dir_okay=False), default="report.md", show_default=True,
-              help="Markdown report; the CSV and PNGs go beside it.")
+@click.option("--out", "-o", type=click.Path(dir_okay=False),
+              help="Markdown report (default: report.md in the first DIR); the CSV and PNGs go beside it.")
 @domain_errors
 def report(directories, out) -> None:  # type: ignore[no-untyped-def]
     """Compare the runs under DIR... by config: success, Koza's effort, plots."""

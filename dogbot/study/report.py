@@ -15,7 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from dogbot.atomic import write_text
-from dogbot.errors import ConfigError
+from dogbot.errors import ConfigError, OutputError
 from dogbot.study.collect import RunRecord, find_run_folders, read_run
 from dogbot.study.manifest import MANIFEST
 from dogbot.study.table import (
@@ -34,10 +34,14 @@ HEADER = ("config", "runs", "solved", "success rate (95 % CI)", "median generati
           "median validation rate")
 
 
-def build_report(directories: Sequence[str], out: str | Path = "report.md",
+def build_report(directories: Sequence[str], out: str | Path | None = None,
                  warn: Callable[[str], object] = print) -> list[Path]:
-    """Write the Markdown report, its CSV and PNGs; returns the files written.
+    """Write the Markdown report ``out`` (default: ``report.md`` in the first directory, beside
+    the runs, not in the current folder), its CSV and PNGs beside it; returns the files written.
     A run folder that cannot be read is reported (``warn`` and in the report) and left out."""
+    out = Path(directories[0]) / "report.md" if out is None else Path(out)
+    if out.suffix.lower() != ".md":  # refused before any run is read: the CSV and PNGs take its stem
+        raise OutputError(f"the report is Markdown: give a .md file, not {out.suffix or 'no extension'}", source=out)
     folders = find_run_folders(directories)
     if not folders:
         raise ConfigError("no run folders here (a run folder holds checkpoint.json and config.yaml)",
@@ -56,7 +60,6 @@ def build_report(directories: Sequence[str], out: str | Path = "report.md",
         warn(f"skipped an unreadable run: {problem}")
     groups = group_runs(records)
     rows = [summarise(group) for group in groups]
-    out = Path(out)
     curves = {f"{g.label} ({count(len(g.runs), 'run')})": success_curve(g) for g in groups}
     written = [success_figure(curves, out.parent / f"{out.stem}-success.png")]
     pictures = {

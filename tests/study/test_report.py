@@ -99,6 +99,25 @@ def test_report_numbers(runs, tmp_path):
         assert f"]({png})" in markdown
 
 
+def test_the_report_goes_beside_the_runs_not_into_the_current_folder(runs, tmp_path, monkeypatch):
+    here = tmp_path / "elsewhere"
+    here.mkdir()
+    monkeypatch.chdir(here)
+    result = CliRunner().invoke(main, ["report", str(runs / "sweep"), str(runs / "other")])
+    assert result.exit_code == 0, result.output
+    names = ["report.md", "report.csv", "report-success.png", "report-fitness-A_gp.offspring_30.png",
+             "report-fitness-A_gp.offspring_50.png"]
+    assert result.output == "".join(f"wrote {runs / 'sweep' / name}\n" for name in names)
+    assert list(here.iterdir()) == []
+
+
+def test_a_report_that_is_not_markdown_is_refused_before_reading_the_runs(tmp_path):
+    out = tmp_path / "report.png"
+    result = CliRunner().invoke(main, ["report", str(tmp_path), "--out", str(out)])  # no runs there either
+    assert result.exit_code == 1
+    assert result.output == f"Error: {out}: the report is Markdown: give a .md file, not .png\n"
+
+
 def test_report_shows_robustness(runs, tmp_path):
     out = tmp_path / "report.md"
     assert CliRunner().invoke(main, ["report", str(runs), "--out", str(out)]).exit_code == 0
