@@ -72,16 +72,16 @@ class Schema(pydantic.BaseModel):
         if not isinstance(data, dict):
             return data  # a model instance, or a wrong type pydantic reports itself
         fields = cls.model_fields
-        for key in data:
-            if key not in fields:
-                close = difflib.get_close_matches(str(key), list(fields), n=1)
-                hint = f"; did you mean {close[0]}?" if close else ""
-                raise PydanticCustomError(UNKNOWN_KEY, "unknown key{hint}", {"key": str(key), "hint": hint})
-        merged = dict(data)
-        for name, field in fields.items():
-            if isinstance(field.default, Schema) and isinstance(data.get(name), dict):
-                merged[name] = {**field.default.model_dump(), **data[name]}  # deeper levels: by their own rule
-        return merged
+        if not data.keys() <= fields.keys():
+            key = next(k for k in data if k not in fields)  # the first, in the file's order
+            close = difflib.get_close_matches(str(key), list(fields), n=1)
+            hint = f"; did you mean {close[0]}?" if close else ""
+            raise PydanticCustomError(UNKNOWN_KEY, "unknown key{hint}", {"key": str(key), "hint": hint})
+        parts = [name for name, value in data.items() if isinstance(value, dict) and isinstance(fields[name].default, Schema)]
+        if not parts:
+            return data  # the common case (every record evolution writes): nothing to merge
+        # Deeper levels merge by their own section's rule.
+        return {**data, **{name: {**fields[name].default.model_dump(), **data[name]} for name in parts}}
 
 # What a pydantic type error expected, in a YAML user's words.
 _EXPECTED = {
