@@ -24,7 +24,8 @@ A program record (``best.json``, or one entry of ``hall_of_fame.json``)::
                     Written when the run ends; absent in a run still going.
 
 A hall of fame is ``{"format": "dogbot-hall-of-fame", "schema_version": 2,
-"entries": [record, ...]}``, best first; ``FILE#N`` names entry N (from 0).
+"entries": [record, ...]}``, best first; ``FILE#N`` names entry N (from 0),
+and a run folder stands for its best.json.
 
 Loading never evaluates anything: tokens are parsed against the primitive set.
 """
@@ -223,7 +224,7 @@ def _entry(path: Path, records: list[tuple[str, dict[str, Any]]], index: int) ->
 
 
 def load_program(spec: str | Path) -> LoadedProgram:
-    """Load ``best.json``, a hall of fame (its best entry) or ``hall_of_fame.json#N``."""
+    """Load ``best.json``, a hall of fame (its best entry), ``hall_of_fame.json#N`` or a run folder's best.json."""
     path, index = split_spec(spec)
     records = _read_records(path)
     prefix, record = _entry(path, records, index or 0)
