@@ -6,23 +6,35 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from matplotlib.axes import Axes
+
 from dogbot.episode.runner import EpisodeResult
 from dogbot.maze.model import Maze
 from dogbot.robot import Pose
 from dogbot.viz.draw import draw_maze, draw_robot, draw_trajectory, new_figure, save_png
+from dogbot.viz.series import generation_axis, plot_by_generation
+
+FITNESS_LINES = {"best": {"color": "#1f5fbf"}, "mean": {"color": "#999999"},
+                 "median": {"color": "#999999", "linestyle": ":"}}
+"""The log's columns drawn by generation, and how."""
+
+
+def draw_fitness(ax: Axes, log: Sequence[dict[str, Any]]) -> None:
+    """Best, mean and median fitness of each generation in the log."""
+    generations = [row["generation"] for row in log]
+    for column, style in FITNESS_LINES.items():
+        plot_by_generation(ax, generations, [row[column] for row in log], label=column, **style)
+    generation_axis(ax)
+    ax.set_ylabel("fitness")
+    ax.grid(alpha=0.3)
+    if log:
+        ax.legend(loc="lower right")
 
 
 def fitness_plot(log: Sequence[dict[str, Any]], out: Path, title: str = "") -> Path:
     figure, ax = new_figure((7.0, 4.0))
-    generations = [row["generation"] for row in log]
-    ax.plot(generations, [row["best"] for row in log], label="best", color="#1f5fbf")
-    ax.plot(generations, [row["mean"] for row in log], label="mean", color="#999999")
-    ax.plot(generations, [row["median"] for row in log], label="median", color="#999999", linestyle=":")
-    ax.set_xlabel("generation")
-    ax.set_ylabel("fitness")
+    draw_fitness(ax, log)
     ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(loc="lower right")
     return save_png(figure, out)
 
 
