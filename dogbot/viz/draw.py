@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import PolyCollection
@@ -31,6 +32,8 @@ GOAL_COLOUR = "#2e9e44"
 START_COLOUR = "#1f5fbf"
 TOUCH_COLOUR = "#e02020"
 SENSOR_COLOUR = "#7a7a7a"
+PATH_LABEL = "path of the robot's centre"
+CONTACT_LABEL = "steps with a sensor touching"
 
 
 def _wall_outline(wall: Wall, thickness: float) -> list[tuple[float, float]]:
@@ -105,6 +108,23 @@ def _label_sensor(ax: Axes, pose: Pose, name: str, mx: float, my: float) -> None
     ax.text(tx, ty, name, ha="center", va="center", fontsize=9, zorder=8)
 
 
+READING_PAD = 20.0
+"""Points between the axes and a title drawn over a reading row (``draw_reading``)."""
+
+
+def draw_reading(ax: Axes, sensors: Sequence[bool], action: str) -> None:
+    """Just above the axes, one row: the six sensors by name, the touching ones in red, and the
+    action chosen from them. Give the title ``pad=READING_PAD`` to keep it clear of the row."""
+    if len(sensors) != len(SENSORS):
+        raise ValueError(f"expected {len(SENSORS)} sensor values, got {len(sensors)}")
+    row = {"transform": ax.transAxes, "va": "bottom", "fontsize": 9}
+    ax.text(0.0, 1.01, "sensors", color=SENSOR_COLOUR, **row)
+    for index, (name, touching) in enumerate(zip(SENSORS, sensors)):
+        ax.text(0.16 + 0.08 * index, 1.01, name, color=TOUCH_COLOUR if touching else SENSOR_COLOUR,
+                fontweight="bold" if touching else "normal", **row)
+    ax.text(1.0, 1.01, f"action {action}", ha="right", color=START_COLOUR, fontweight="bold", **row)
+
+
 def draw_trajectory(ax: Axes, poses: Sequence[Pose], contacts: Sequence[bool | Sequence[bool]] | None = None) -> None:
     """The path of the robot's centre; steps with a contact (any sensor True) marked in red.
 
@@ -114,13 +134,23 @@ def draw_trajectory(ax: Axes, poses: Sequence[Pose], contacts: Sequence[bool | S
         return
     xs = np.array([p.x for p in poses])
     ys = np.array([p.y for p in poses])
-    ax.plot(xs, ys, color=START_COLOUR, linewidth=1.2, zorder=3)
+    ax.plot(xs, ys, color=START_COLOUR, linewidth=1.2, zorder=3, label=PATH_LABEL)
     ax.plot(xs[-1:], ys[-1:], marker="o", color=START_COLOUR, markersize=4, zorder=3)
     if contacts is not None:
         if len(contacts) != len(poses):
             raise ValueError(f"got {len(contacts)} contact entries for {len(poses)} poses")
         hit = np.array([c if isinstance(c, bool) else any(c) for c in contacts], dtype=bool)
-        ax.plot(xs[hit], ys[hit], linestyle="none", marker=".", color=TOUCH_COLOUR, markersize=5, zorder=4)
+        # Labelled only when there are marks: a legend entry for nothing drawn would mislead.
+        ax.plot(xs[hit], ys[hit], linestyle="none", marker=".", color=TOUCH_COLOUR, markersize=5, zorder=4,
+                label=CONTACT_LABEL if hit.any() else None)
+
+
+def legend_below(ax: Axes, handles: Sequence[Artist] | None = None) -> None:
+    """The legend under the axes, where it hides no part of the maze; none when nothing is labelled."""
+    if handles is None:
+        handles = ax.get_legend_handles_labels()[0]
+    if handles:
+        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=8, frameon=False)
 
 
 def new_figure(size: tuple[float, float] = (6.0, 6.0)) -> tuple[Figure, Axes]:

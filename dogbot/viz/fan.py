@@ -16,7 +16,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from dogbot.maze.model import Maze
-from dogbot.viz.draw import draw_maze, save_png
+from dogbot.viz.draw import draw_maze, legend_below, save_png
 
 OUTCOME_COLOURS = {"goal": "#2e9e44", "dead": "#d62728", "time": "#ff7f0e"}
 OUTCOME_LABELS = {"goal": "reached the goal", "dead": "dead (one action repeated)", "time": "out of time"}
@@ -58,5 +58,5 @@ def fan_plot(panels: Sequence[FanPanel], out: str | Path) -> Path:
         reasons = [reason for _, reason in panel.episodes]
         handles = [Line2D([], [], color=OUTCOME_COLOURS[r], label=f"{OUTCOME_LABELS[r]}: {reasons.count(r)}")
                    for r in OUTCOME_COLOURS]
-        ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=3, fontsize=8, frameon=False)
+        legend_below(ax, handles)
     return save_png(figure, out)

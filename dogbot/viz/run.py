@@ -11,7 +11,7 @@ from matplotlib.axes import Axes
 from dogbot.episode.runner import EpisodeResult
 from dogbot.maze.model import Maze
 from dogbot.robot import Pose
-from dogbot.viz.draw import draw_maze, draw_robot, draw_trajectory, new_figure, save_png
+from dogbot.viz.draw import draw_maze, draw_robot, draw_trajectory, legend_below, new_figure, save_png
 from dogbot.viz.series import generation_axis, plot_by_generation
 
 FITNESS_LINES = {"best": {"color": "#1f5fbf"}, "mean": {"color": "#999999"},
@@ -48,11 +48,17 @@ def episode_poses(result: EpisodeResult) -> tuple[list[Pose], list[tuple[bool, .
     return poses, sensors
 
 
-def path_plot(maze: Maze, result: EpisodeResult, out: Path, title: str = "") -> Path:
-    figure, ax = new_figure()
+def draw_path(ax: Axes, maze: Maze, result: EpisodeResult) -> None:
+    """The maze, the episode's path with its contacts, the robot where it ended, and what the marks mean."""
     draw_maze(ax, maze)
     poses, sensors = episode_poses(result)
     draw_trajectory(ax, poses, sensors)
     draw_robot(ax, poses[-1], sensors[-1])
+    legend_below(ax)
+
+
+def path_plot(maze: Maze, result: EpisodeResult, out: Path, title: str = "") -> Path:
+    figure, ax = new_figure()
+    draw_path(ax, maze, result)
     ax.set_title(title or f"{maze.name}: {result.stop_reason} after {result.time} steps")
     return save_png(figure, out)
