@@ -60,7 +60,7 @@ def validate_command(
         same = stored.get("successes") == result.successes
         echo(("reproduces" if same else "DIFFERS from") + f" the record's validation ({stored.get('successes')}/{stored['trials']})")
     if out is not None:
-        echo(f"wrote {fan_plot(fan_panels([x.maze for x in experiments], result), out)}")
+        echo(f"wrote {fan_plot(fan_panels([x.maze for x in experiments], result), out, settings)}")
     return result
 
 

@@ -37,12 +37,15 @@ class FanPanel:
     interval: tuple[float, float]
 
 
-def fan_plot(panels: Sequence[FanPanel], out: str | Path) -> Path:
-    """One panel per maze, side by side."""
+def fan_figure(panels: Sequence[FanPanel], settings: Sequence[str] = ()) -> Figure:
+    """One panel per maze, side by side; ``settings`` (``key=value``, as given to ``--set``), the
+    changes to the program's config the episodes ran under, end every panel's title: a fan drawn on
+    another gait must not pass for the program's own."""
     if not panels or not all(p.episodes for p in panels):
         raise ValueError("the fan needs the episodes' paths")
     figure = Figure(figsize=(6.0 * len(panels), 6.6), dpi=100)
     FigureCanvasAgg(figure)
+    under = "\nwith " + ", ".join(settings) if settings else ""
     for m, panel in enumerate(panels):
         ax = figure.add_subplot(1, len(panels), m + 1)
         draw_maze(ax, panel.maze, title=False)
@@ -54,9 +57,14 @@ def fan_plot(panels: Sequence[FanPanel], out: str | Path) -> Path:
         low, high = panel.interval
         rate = panel.successes / panel.trials
         ax.set_title(f"{panel.maze.name}: {panel.successes}/{panel.trials} reach the goal "
-                     f"({rate:.0%}, 95 % CI {low:.0%}–{high:.0%})")
+                     f"({rate:.0%}, 95 % CI {low:.0%}–{high:.0%}){under}")
         reasons = [reason for _, reason in panel.episodes]
         handles = [Line2D([], [], color=OUTCOME_COLOURS[r], label=f"{OUTCOME_LABELS[r]}: {reasons.count(r)}")
                    for r in OUTCOME_COLOURS]
         legend_below(ax, handles)
-    return save_png(figure, out)
+    return figure
+
+
+def fan_plot(panels: Sequence[FanPanel], out: str | Path, settings: Sequence[str] = ()) -> Path:
+    """The fan (``fan_figure``) written to ``out``."""
+    return save_png(fan_figure(panels, settings), out)

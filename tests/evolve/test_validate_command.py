@@ -86,3 +86,26 @@ def test_an_old_record_is_validated_with_a_note(best_file, tmp_path):
     code, output = validate(old, "--trials", "3")
     assert code == 0, output
     assert output.splitlines()[0].startswith(f"note: {old}: schema version 1")
+
+
+def test_the_fan_names_the_settings_it_was_drawn_under(best_file, tmp_path, monkeypatch):
+    from dogbot.viz import fan
+
+    drawn, real = [], fan.fan_figure
+
+    def keep(*args, **kwargs):  # the real figure, kept to read its title
+        drawn.append(real(*args, **kwargs))
+        return drawn[-1]
+
+    monkeypatch.setattr(fan, "fan_figure", keep)
+    settings = ["robot.gait.FORW.turn=-0.16", "robot.randomize=null"]
+    code, output = validate(best_file, "--trials", "3", "--out", tmp_path / "fan.png",
+                            *[arg for s in settings for arg in ("--set", s)])
+    assert code == 0, output
+    (figure,) = drawn
+    (title,) = [ax.get_title() for ax in figure.axes]
+    first, under = title.splitlines()
+    assert "/3 reach the goal" in first and under == "with robot.gait.FORW.turn=-0.16, robot.randomize=null"
+    code, output = validate(best_file, "--trials", "3", "--out", tmp_path / "plain.png")
+    assert code == 0, output
+    assert "\n" not in drawn[1].axes[0].get_title()  # the program's own config: nothing to add
