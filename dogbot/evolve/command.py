@@ -6,6 +6,7 @@ turns the resulting ``Interrupted`` into exit code 130.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -30,6 +31,7 @@ def evolve_command(
     quiet: bool,
     echo: Callable[[str], Any],
 ) -> None:
+    started = time.perf_counter()
     overrides = parse_settings(settings)
     handle = None
     try:
@@ -47,7 +49,7 @@ def evolve_command(
                     echo(("resuming" if resume else "writing") + f" {handle.folder.path}/")
                     total = handle.config.evolution.generations
                     with ProgressReporter(total, handle.state.generation, echo=echo) as reporter:
-                        state = advance(handle, workers, reporter, scheduler=scheduler)
+                        state = advance(handle, workers, reporter, scheduler=scheduler, validating=reporter.validating)
             except DogbotError:
                 if handle.new and not handle.state.log:
                     handle.folder.discard()  # it failed to start (no scheduler, say): leave nothing half made
@@ -58,4 +60,4 @@ def evolve_command(
         folder = handle.folder.path
         again = f"dogbot evolve --resume {folder}"
         raise Interrupted(f"interrupted; checkpoint saved at generation {handle.state.generation}. Resume with: {again}") from None
-    echo(summary(state, str(handle.folder.path)))
+    echo(summary(state, str(handle.folder.path), handle.validation_s, time.perf_counter() - started))

@@ -16,7 +16,7 @@ from typing import Any
 
 from dogbot.config import ValidationConfig
 from dogbot.evolve.checkpoint import RunState
-from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, screen, validate_all
+from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, Progress, screen, validate_all
 from dogbot.experiment import Experiment
 
 
@@ -58,9 +58,11 @@ def validate_records(
     settings: ValidationConfig,
     key_of: Callable[[list[str]], Hashable],
     workers: int = 1,
+    progress: Progress | None = None,
 ) -> bool:
     """Give the best program and every hall-of-fame entry its ``validation`` block
-    (reusing a full block the stopping rule already has). Returns whether any entry changed."""
+    (reusing a full block the stopping rule already has). Returns whether any entry changed.
+    ``progress``: told how many of the episodes are done (``validate_all``)."""
     entries = [e for e in [state.best, *state.hall_of_fame] if e is not None and "validation" not in e]
     if not entries:
         return False
@@ -70,7 +72,8 @@ def validate_records(
         if verdict["validation"] is not None:
             known[tuple(verdict["key"])] = verdict["validation"]
     missing = list(dict.fromkeys(k for k in keys if tuple(key_json(k)) not in known))  # type: ignore[arg-type]
-    results = validate_all(experiments, missing, settings.trials, seed=DEFAULT_VALIDATION_SEED, workers=workers)
+    results = validate_all(experiments, missing, settings.trials, seed=DEFAULT_VALIDATION_SEED, workers=workers,
+                           progress=progress)
     for key, result in zip(missing, results):
         known[tuple(key_json(key))] = result.to_json(settings.min_rate)  # type: ignore[arg-type]
     for entry, key in zip(entries, keys):

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from dataclasses import dataclass
 from datetime import datetime
@@ -17,6 +18,7 @@ from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
 from dogbot.evolve.robustness import validate_records
+from dogbot.evolve.validation import Progress
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
@@ -37,6 +39,7 @@ class RunHandle:
     experiment: Experiment
     state: RunState
     new: bool = False  # this call laid out the folder (a failed start removes it again)
+    validation_s: float = 0.0  # wall time of the records' validation at the end of ``advance``
 
 
 def default_out(config: ExperimentConfig, root: Path = Path("runs")) -> Path:
@@ -124,11 +127,13 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
 
 
 def advance(
-    handle: RunHandle, workers: int | None = None, report: Reporter | None = None, scheduler: str | None = None
+    handle: RunHandle, workers: int | None = None, report: Reporter | None = None, scheduler: str | None = None,
+    validating: Progress | None = None,
 ) -> RunState:
-    """Run generations until the run finishes; checkpoint after each one.
+    """Run generations until the run finishes; checkpoint after each one; then validate its records.
     Interrupting (Ctrl-C) loses at most the generation in progress.
-    ``scheduler`` sends the evaluations to that Dask cluster (results are the same)."""
+    ``scheduler`` sends the evaluations to that Dask cluster (results are the same).
+    ``validating`` is told the validation's progress, and ``handle.validation_s`` its wall time."""
     experiment = handle.experiment
     with make_evaluator(experiment, workers or handle.config.evaluation.workers, address=scheduler) as evaluator:
         evolution = Evolution(experiment, evaluator, source=str(handle.folder.checkpoint))
@@ -143,9 +148,11 @@ def advance(
                 report(state, row)
         # Every record carries its validation; a resume after this point has nothing to redo.
         local = workers or handle.config.evaluation.workers or default_workers()
+        started = time.perf_counter()
         if validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,
-                            evolution.key_of, local):
+                            evolution.key_of, local, validating):
             handle.folder.save(state, handle.config, experiment.maze)
+        handle.validation_s = time.perf_counter() - started
     finish(handle)
     return state
 

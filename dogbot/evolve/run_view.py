@@ -9,6 +9,7 @@ and the best fitness found so far in the run, as the closing summary does.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 from typing import Any
 
@@ -16,6 +17,7 @@ from rich.console import Console
 from rich.progress import (
     BarColumn,
     Progress,
+    TaskID,
     TextColumn,
     TimeElapsedColumn,
     TimeRemainingColumn,
@@ -46,18 +48,25 @@ class ProgressReporter:
         self.limit = limit
         self.echo = echo or print
         self.plain = not self.console.is_terminal
+        # One row per stage (the generations, then the validation), each with its own text in these columns.
         self.progress = Progress(
-            TextColumn("gen {task.fields[gen]}/{task.fields[limit]}"),
+            TextColumn("{task.fields[stage]}"),
             BarColumn(),
-            TextColumn("best {task.fields[best]}  candidates {task.fields[goal]}  {task.fields[rate]} eval/s"),
+            TextColumn("{task.fields[figures]}"),
             TimeElapsedColumn(),
             TextColumn("eta"),
             TimeRemainingColumn(),
             console=self.console,
             disable=self.plain,
         )
-        self.task = self.progress.add_task("evolve", total=limit + 1, completed=done, gen=done - 1 if done else "-",
-                                           limit=limit, best="-", goal=0, rate="-")
+        self.task = self.progress.add_task("evolve", total=limit + 1, completed=done, **self._generation_text(
+            {"gen": done - 1 if done else "-", "best": "-", "goal": 0, "rate": "-"}))
+        self.validation: tuple[TaskID, float] | None = None  # its row and when it started
+        self.quarters_told = 0  # plain lines: how many quarters of the validation were said
+
+    def _generation_text(self, fields: dict[str, Any]) -> dict[str, str]:
+        return {"stage": f"gen {fields['gen']}/{self.limit}",
+                "figures": f"best {fields['best']}  candidates {fields['goal']}  {fields['rate']} eval/s"}
 
     def __enter__(self) -> "ProgressReporter":
         self.progress.start()
@@ -72,11 +81,30 @@ class ProgressReporter:
             self.echo(f"gen {fields['gen']}/{self.limit}  best {fields['best']}  candidates {fields['goal']}  "
                       f"{fields['rate']} eval/s  {row['elapsed_s']:.1f} s")
             return
-        self.progress.update(self.task, completed=row["generation"] + 1, **fields)
+        self.progress.update(self.task, completed=row["generation"] + 1, **self._generation_text(fields))
+
+    def validating(self, done: int, total: int) -> None:
+        """The end-of-run validation's progress (``validate_all``): a row of its own, or plain lines
+        at the start, at each quarter and at the end."""
+        if self.validation is None:
+            self.validation = (self.progress.add_task("validate", total=total, stage="validate", figures=""),
+                               time.perf_counter())
+            if self.plain:
+                self.echo(f"validating the best program and the hall of fame: {total} fresh episodes")
+        task, started = self.validation
+        figures = f"{done}/{total} episodes"
+        if not self.plain:
+            self.progress.update(task, completed=done, figures=figures)
+            return
+        quarter = 4 * done // total
+        if done and quarter > self.quarters_told:
+            self.quarters_told = quarter
+            self.echo(f"validate {figures}  {time.perf_counter() - started:.1f} s")
 
 
-def summary(state: RunState, folder: str) -> str:
-    """The closing lines: outcome, best fitness with its validation, and the program as text."""
+def summary(state: RunState, folder: str, validation_s: float = 0.0, wall_s: float | None = None) -> str:
+    """The closing lines: outcome, best fitness with its validation, the program as text, and the time
+    spent: evolving (all sessions of the run), validating at the end, and ``wall_s``, the command's."""
     lines = []
     last = state.log[-1] if state.log else None
     best = state.best
@@ -96,7 +124,12 @@ def summary(state: RunState, folder: str) -> str:
         lines.append(best["text"])
     evaluations = sum(row["evaluations"] for row in state.log)
     hits = sum(row["cache_hits"] for row in state.log)
-    lines.append(f"{evaluations} episodes evaluated, {hits} saved by the behaviour cache, {state.elapsed:.1f} s")
+    seconds = f"{evaluations} episodes evaluated, {hits} saved by the behaviour cache, in {state.elapsed:.1f} s"
+    if validation_s:
+        seconds += f"; validation {validation_s:.1f} s"
+    if wall_s is not None:
+        seconds += f"; wall time {wall_s:.1f} s"
+    lines.append(seconds)
     lines.append(f"run folder: {folder}")
     return "\n".join(lines)
 

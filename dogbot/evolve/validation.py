@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import json
 import statistics
-from collections.abc import Hashable, Sequence
+from collections.abc import Callable, Hashable, Sequence
 from concurrent.futures.process import BrokenProcessPool
 from dataclasses import dataclass
 from functools import lru_cache
@@ -154,6 +154,7 @@ def summary(block: dict[str, Any]) -> str:
 
 # -- running the episodes ------------------------------------------------------
 Task = tuple[Hashable, int, int]  # (behaviour key, experiment index, seed)
+Progress = Callable[[int, int], None]  # (episodes done, episodes in all)
 
 
 def _run(experiment: Experiment, task: Task, record: bool) -> Episode:
@@ -212,18 +213,22 @@ def validate_all(
     seed: int = DEFAULT_VALIDATION_SEED,
     workers: int = 1,
     trajectories: bool = False,
+    progress: Progress | None = None,
 ) -> list[ValidationResult]:
-    """``validate`` for several programs at once, sharing one process pool."""
+    """``validate`` for several programs at once, sharing one process pool.
+    ``progress`` is told (0, total) before the first episode, then (done, total) as they finish."""
     _check(experiments, trials)
     seeds = [validation_seed(seed, t) for t in range(trials)]
     tasks = [(key, m, s) for key in keys for m in range(len(experiments)) for s in seeds]
+    tell = _counter(progress, len(tasks))
     if workers <= 1 or len(tasks) < 2:
         episodes = []
         for task in tasks:
             check_interrupt()
             episodes.append(_run(experiments[task[1]], task, trajectories))
+            tell(1)
     else:
-        episodes = _run_in_pool(experiments, tasks, workers, trajectories)
+        episodes = _run_in_pool(experiments, tasks, workers, trajectories, tell)
     per_key = len(experiments) * trials
     return [_result(experiments, episodes[i * per_key : (i + 1) * per_key], seed, trajectories) for i in range(len(keys))]
 
@@ -256,7 +261,23 @@ def screen(
     return (result if result.passes(min_rate) else None), len(episodes)
 
 
-def _run_in_pool(experiments: Sequence[Experiment], tasks: list[Task], workers: int, record: bool) -> list[Episode]:
+def _counter(progress: Progress | None, total: int) -> Callable[[int], None]:
+    """What to call with each batch of finished episodes: tells ``progress`` the running count."""
+    done = 0
+
+    def tell(finished: int) -> None:
+        nonlocal done
+        done += finished
+        if progress is not None:
+            progress(done, total)
+
+    if total:
+        tell(0)
+    return tell
+
+
+def _run_in_pool(experiments: Sequence[Experiment], tasks: list[Task], workers: int, record: bool,
+                 tell: Callable[[int], None]) -> list[Episode]:
     configs = tuple(json.dumps(x.config.to_dict(), sort_keys=True) for x in experiments)
     chunks = chunk_keys(tasks, workers)  # a task is one episode
     episodes: list[Episode] = []
@@ -266,6 +287,7 @@ def _run_in_pool(experiments: Sequence[Experiment], tasks: list[Task], workers: 
             for part in pool.map(_run_chunk, [configs] * n, chunks, [record] * n):
                 check_interrupt()
                 episodes.extend(part)
+                tell(len(part))
     except BrokenProcessPool:
         check_interrupt()
         raise DogbotError("a validation worker process died") from None
