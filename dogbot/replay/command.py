@@ -42,6 +42,13 @@ class ReplayOutcome:
     latched: list[int] | None = None  # the virtual board's latched words (``--port sim``)
 
 
+def pace_line(sim_speed: float) -> str:
+    """The virtual robot waits as the real one would (about 0.8 s a step: over a minute for 100 steps):
+    say so before the user wonders, and how to go faster."""
+    pace = "at the robot's pace (real time)" if sim_speed == 1 else f"at {sim_speed:g} times the robot's pace"
+    return f"the virtual robot runs {pace}; --sim-speed N runs it N times faster, --sim-speed 0 without waiting"
+
+
 def _experiment(config, steps: int | None, source: str, key_prefix: str) -> Experiment:  # type: ignore[no-untyped-def]
     if steps is not None:
         config = config.model_copy(update={"episode": config.episode.model_copy(update={"max_steps": steps})})
@@ -79,8 +86,10 @@ def replay(
     if why_no_window:
         echo(f"--show: {why_no_window}; no live window (use --out FILE.gif for an animation)")
 
-    def start() -> None:
+    def start(note: str | None = None) -> None:
         echo(f"replaying {loaded.source} on {port or 'the simulator'}, seed {seed}")
+        if note:
+            echo(note)
         echo(controller.header())
 
     latched = None
@@ -103,12 +112,12 @@ def replay(
             body.check_end(result.stop_reason)
             known = True
         else:
-            from dogbot.hardware.connect import open_robot
+            from dogbot.hardware.connect import SIM_PORT, open_robot
 
             # Open first: a missing or busy port is one line, before any episode output.
             with open_robot(port, experiment.make_body, sim_speed=sim_speed, trace=trace) as robot:
                 bodies.append(robot.body)
-                start()
+                start(pace_line(sim_speed) if port == SIM_PORT and sim_speed > 0 else None)
                 result = experiment.run(controller, seed, body=robot.body, referee=robot.referee)
                 known = robot.referee is not None
                 latched = robot.board.latched if robot.board is not None else None

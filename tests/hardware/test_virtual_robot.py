@@ -125,3 +125,21 @@ def test_watchdog_stops_a_cycle_left_hanging(board: VirtualBoard) -> None:
     board.clock.sleep(1.0)
     board.read_status()
     assert "RIGHT" not in board.cycles
+
+
+def test_port_sim_says_once_that_it_runs_at_the_robots_pace(best_json: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from click.testing import CliRunner
+
+    from dogbot.cli import main
+
+    monkeypatch.setattr(time, "sleep", lambda seconds: None)  # the pacing's waits, skipped
+    output = CliRunner().invoke(main, ["replay", str(best_json), "--port", "sim", "--steps", "2"]).output
+    pace = [line for line in output.splitlines() if "pace" in line]
+    assert pace == ["the virtual robot runs at the robot's pace (real time); --sim-speed N runs it N times faster, "
+                    "--sim-speed 0 without waiting"]
+    assert output.splitlines()[1] == pace[0]  # before the steps start
+    faster = CliRunner().invoke(main, ["replay", str(best_json), "--port", "sim", "--steps", "2", "--sim-speed", "4"])
+    assert "runs at 4 times the robot's pace" in faster.output
+    for port, speed in (("sim", "0"), (None, "1")):  # no waiting, or no virtual robot: nothing to say
+        args = ["replay", str(best_json), "--steps", "2", "--sim-speed", speed] + (["--port", port] if port else [])
+        assert "pace" not in CliRunner().invoke(main, args).output
