@@ -1,7 +1,7 @@
 """Evolution speed: the table cache's savings and the wall time of ``dogbot evolve
 configs/maze1.yaml``, then whole generations on 1 worker and on all cores.
 
-    python benchmarks/bench_evolve.py [--config FILE] [--trials N] [--generations G] [--rounds R]
+    python benchmarks/bench_evolve.py [--config FILE] [--trials N] [--generations G] [--rounds R] [--quick]
 
 The generation rate is measured as a run spends it: ``Evolution.step`` on a
 shipped config (maze 1 by default: 3 noisy trials per program and up to 10,
@@ -22,6 +22,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from sizes import parse_sizes
+
 from dogbot.config import load_config
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
@@ -31,11 +33,12 @@ REPO = Path(__file__).resolve().parents[1]
 CONFIG = REPO / "configs" / "maze1.yaml"
 
 
-def maze1_run() -> None:
+def maze1_run(options: list[str]) -> None:
+    """``dogbot evolve configs/maze1.yaml`` with ``options``, timed."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "run"
         start = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "dogbot", "evolve", str(CONFIG), "--out", str(out), "--quiet"],
+        subprocess.run([sys.executable, "-m", "dogbot", "evolve", str(CONFIG), "--out", str(out), "--quiet", *options],
                        check=True, stdout=subprocess.DEVNULL)
         wall = time.perf_counter() - start
         rows = (out / "log.csv").read_text().splitlines()[1:]
@@ -44,7 +47,7 @@ def maze1_run() -> None:
         solved = '"finished": "solved"' in (out / "checkpoint.json").read_text()
     print(f"table cache: {cached} of {evaluated + cached} evaluations saved ({cached / (evaluated + cached):.0%})")
     print(f"maze1 run: {len(rows)} generations, {'solved' if solved else 'not solved'}")
-    print(f"wall time of dogbot evolve configs/maze1.yaml: {wall:.1f} s")
+    print(f"wall time of dogbot evolve configs/maze1.yaml {' '.join(options)}".rstrip() + f": {wall:.1f} s")
 
 
 def generations(evaluator: LocalPool, experiment: Experiment, count: int) -> tuple[float, int, list]:
@@ -60,13 +63,14 @@ def generations(evaluator: LocalPool, experiment: Experiment, count: int) -> tup
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--config", type=Path, default=CONFIG, help="the config whose generations are timed")
-    parser.add_argument("--trials", type=int, help="evolution.trials (default: the config's)")
-    parser.add_argument("--generations", type=int, default=3, help="generations per round")
-    parser.add_argument("--rounds", type=int, default=5)
-    args = parser.parse_args()
-    maze1_run()
+    def more(parser: argparse.ArgumentParser) -> None:
+        parser.add_argument("--config", type=Path, default=CONFIG, help="the config whose generations are timed")
+        parser.add_argument("--trials", type=int, help="evolution.trials (default: the config's)")
+
+    args = parse_sizes(__doc__, {"generations": (3, 1, "generations per round"),
+                                 "rounds": (5, 1, "alternating rounds")}, more)
+    # --quick: the whole command still runs, one generation and a short validation.
+    maze1_run(["--generations", "1", "--set", "evolution.validation.trials=10", "--workers", "1"] if args.quick else [])
 
     overrides = {"evolution.stop_on_success": False, "evolution.generations": args.generations + 1}
     if args.trials is not None:

@@ -1,8 +1,8 @@
 """Emulator speed for the firmware tests: emulated vs wall time, and the frame interrupt's cost.
 
-    python benchmarks/bench_firmware.py
+    python benchmarks/bench_firmware.py [--seconds S] [--quick]
 
-Runs the shipped leg image for 10 emulated seconds with a swing every 0.5 s,
+Runs the shipped leg image for 10 emulated seconds (--quick: 1) with a swing every 0.5 s,
 then flashes one fake board; prints the speed-ups over real time, the number of
 instructions per second, and the latest point in a frame at which the OC1
 interrupt finished (it must end before the shortest pulse, 1.2 ms).
@@ -18,6 +18,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 import serial  # noqa: E402
+from sizes import parse_sizes  # noqa: E402
 
 from dogbot.flash.build import SHIPPED_DIR  # noqa: E402
 from dogbot.flash.legs import flash_legs  # noqa: E402
@@ -28,7 +29,7 @@ from tests.flash.fakeboard import BootBoard  # noqa: E402
 from tests.flash.protocol_fakehc11 import BOARDS  # noqa: E402
 
 
-def legs(seconds: float = 10.0) -> None:
+def legs(seconds: float) -> None:
     board = leg_board((SHIPPED_DIR / "legs.s19").read_bytes(), 1)
     steps = 0
 
@@ -59,5 +60,6 @@ def flash() -> None:
 
 
 if __name__ == "__main__":
-    legs()
+    args = parse_sizes(__doc__, {"seconds": (10.0, 1.0, "emulated seconds of the leg image")})
+    legs(args.seconds)
     flash()

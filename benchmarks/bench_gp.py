@@ -1,6 +1,6 @@
 """GP engine speed: truth-table builds, controller calls, breeding a generation.
 
-Run: ``python benchmarks/bench_gp.py``. Prints one figure per line.
+Run: ``python benchmarks/bench_gp.py [--quick]``. Prints one figure per line.
 """
 
 from __future__ import annotations
@@ -8,6 +8,8 @@ from __future__ import annotations
 import random
 import time
 from collections.abc import Callable
+
+from sizes import parse_sizes
 
 from dogbot.gp import (
     behaviour_key,
@@ -30,12 +32,14 @@ def rate(work: Callable[[], int]) -> float:
 
 
 def main() -> None:
+    args = parse_sizes(__doc__, {"offspring": (500, 50, "programs bred per generation (from 100 parents)"),
+                                 "repeats": (1000, 50, "times the one controller reads the 100 readings")})
     rng = random.Random(0)
     readings = [sensors_from_index(rng.randrange(64)) for _ in range(100)]
     for typing in ("strict", "loose"):
         pset = make_pset(typing)
         kept = random_population(pset, 100, 2, 4, rng)
-        generation = breed(kept, 500, 10, PAPER, pset, 8, (1, 3), rng)
+        generation = breed(kept, args.offspring, 10, PAPER, pset, 8, (1, 3), rng)
 
         def episodes() -> int:
             for tree in generation:
@@ -46,14 +50,14 @@ def main() -> None:
             return len(generation) * len(readings)
 
         def breeding() -> int:
-            return len(breed(kept, 500, 10, PAPER, pset, 8, (1, 3), rng))
+            return len(breed(kept, args.offspring, 10, PAPER, pset, 8, (1, 3), rng))
 
         def calls() -> int:
             controller = controller_for(behaviour_key(generation[0], typing))
-            for _ in range(1000):
+            for _ in range(args.repeats):
                 for sensors in readings:
                     controller(sensors)
-            return 1000 * len(readings)
+            return args.repeats * len(readings)
 
         size = sum(map(len, generation)) / len(generation)
         print(f"{typing}: mean offspring size {size:.1f} nodes")

@@ -6,18 +6,17 @@ random programs, one noisy episode each (target: at most 2 %). Also maze 2's
 program on maze 1, to show maze 1 asks for more. With --fans DIR it draws each
 reference program's fan (docs/reference-programs.md shows them).
 
-    python benchmarks/bench_reference.py [--fans docs]
+    python benchmarks/bench_reference.py [--fans docs] [--quick]
 
 The last line is the key figure: the worst reference rate and the worst random rate.
 """
 
 from __future__ import annotations
 
-import argparse
 import time
 from pathlib import Path
 
-from dogbot.evolve.fan import fan_plot
+from sizes import parse_sizes
 
 from dogbot.config import ExperimentConfig
 from dogbot.evolve.reference import (
@@ -26,18 +25,18 @@ from dogbot.evolve.reference import (
     program_key,
     random_program_rate,
 )
+from dogbot.evolve.validate_command import fan_panels
 from dogbot.evolve.validation import validate
 from dogbot.experiment import Experiment
+from dogbot.viz.fan import fan_plot
 
 MAZES = Path(__file__).resolve().parents[1] / "mazes"
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser()
-    parser.add_argument("--trials", type=int, default=100)
-    parser.add_argument("--random", type=int, default=2000)
-    parser.add_argument("--fans", type=Path, help="folder for reference-<maze>.png")
-    args = parser.parse_args()
+    args = parse_sizes(__doc__, {"trials": (100, 10, "validation episodes per reference program"),
+                                 "random": (2000, 50, "random programs, one episode each")},
+                       lambda parser: parser.add_argument("--fans", type=Path, help="folder for reference-<maze>.png"))
     worst_reference, worst_random = 1.0, 0.0
     for name, tokens in sorted(REFERENCE_PROGRAMS.items()):
         experiment = Experiment.from_config(ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")}))
@@ -50,7 +49,7 @@ def main() -> None:
               f" ({time.perf_counter() - started:.1f} s)")
         if args.fans is not None:
             args.fans.mkdir(parents=True, exist_ok=True)
-            print(f"  wrote {fan_plot([experiment.maze], result, args.fans / f'reference-{name}.png')}")
+            print(f"  wrote {fan_plot(fan_panels([experiment.maze], result), args.fans / f'reference-{name}.png')}")
         worst_reference, worst_random = min(worst_reference, result.rate), max(worst_random, rate)
         if name == "maze1":
             other = validate([experiment], program_key(LEFT_ON_CONTACT), args.trials)

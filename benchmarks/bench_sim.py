@@ -7,16 +7,17 @@ same number of ``Space.step`` calls on the same scene with nothing else; and
 last their ratio (episode rate / floor rate). Model 2 reached about 0.55;
 model 3 takes contact-free cycles in closed form, so it can beat the floor.
 
-    python benchmarks/bench_sim.py [--episodes N] [--rounds R]
+    python benchmarks/bench_sim.py [--episodes N] [--rounds R] [--quick]
 """
 
 from __future__ import annotations
 
-import argparse
 import time
 from pathlib import Path
 
 import numpy as np
+
+from sizes import parse_sizes
 
 from dogbot.episode.runner import EpisodeLimits, run_episode
 from dogbot.maze.loader import load_maze
@@ -68,10 +69,7 @@ def floor_seconds(sim: MazeSim, space_steps: int) -> float:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--episodes", type=int, default=60, help="episodes per round")
-    parser.add_argument("--rounds", type=int, default=5)
-    args = parser.parse_args()
+    args = parse_sizes(__doc__, {"episodes": (60, 5, "episodes per round"), "rounds": (5, 1, "alternating rounds")})
     sim = MazeSim(load_maze(MAZE))
     # Alternate the two measurements and keep each one's best round, so a
     # burst of load on the machine does not land on one side only.

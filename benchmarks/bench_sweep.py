@@ -1,6 +1,6 @@
 """Sweep speed-up: the same sweep on two local worker processes against one.
 
-    python benchmarks/bench_sweep.py [--seeds 0-3] [--generations 4] [--offspring 200]
+    python benchmarks/bench_sweep.py [--seeds 0-3] [--generations 4] [--offspring 200] [--quick]
 
 Each worker runs whole runs with one evaluation process, so on a machine with
 two free cores the ideal is 2.0; the gap is process start-up and the last run
@@ -10,11 +10,12 @@ ratio last.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import tempfile
 import time
 from pathlib import Path
+
+from sizes import parse_sizes
 
 from dogbot.study.execute import run_local
 from dogbot.study.seeds import parse_seeds
@@ -41,15 +42,14 @@ def logs(out: Path) -> list[list[dict[str, str]]]:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--seeds", default="0-3")
-    parser.add_argument("--generations", type=int, default=4)
-    parser.add_argument("--offspring", type=int, default=200)
-    args = parser.parse_args()
+    args = parse_sizes(__doc__, {"seeds": ("0-3", "0-1", "the runs' seeds"),
+                                 "generations": (4, 1, "generations per run"),
+                                 "offspring": (200, 20, "gp.offspring"),
+                                 "validation_trials": (100, 5, "evolution.validation.trials, the runs' final validation")})
     seeds = parse_seeds(args.seeds)
     # No stop on success: every run does the same work, so the ratio measures the pool.
     overrides = {"evolution.generations": args.generations, "gp.offspring": args.offspring,
-                 "evolution.stop_on_success": False}
+                 "evolution.stop_on_success": False, "evolution.validation.trials": args.validation_trials}
     with tempfile.TemporaryDirectory() as tmp:
         one = timed_sweep(Path(tmp) / "one", seeds, overrides, 1)
         print(f"1 worker : {len(seeds)} runs of maze1 in {one:.1f} s")

@@ -9,15 +9,16 @@ episodes per second of one core; the two sides alternate and each keeps its
 best round, so load from other processes (which still slows a shared core's
 caches) does not fall on one side only. Prints last the ratio shipped / reference.
 
-    python benchmarks/bench_throughput.py [--programs N] [--rounds R]
+    python benchmarks/bench_throughput.py [--programs N] [--trials T] [--rounds R] [--quick]
 """
 
 from __future__ import annotations
 
-import argparse
 import random
 import time
 from pathlib import Path
+
+from sizes import parse_sizes
 
 from dogbot.config import load_config
 from dogbot.experiment import Experiment, episode_seed
@@ -38,11 +39,8 @@ def episodes_seconds(experiment: Experiment, body, keys: list, seeds: list[int])
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--programs", type=int, default=150)
-    parser.add_argument("--trials", type=int, default=2, help="seeds per program")
-    parser.add_argument("--rounds", type=int, default=5)
-    args = parser.parse_args()
+    args = parse_sizes(__doc__, {"programs": (150, 15, "random strict programs"), "trials": (2, 1, "seeds per program"),
+                                 "rounds": (5, 1, "alternating rounds")})
     experiment = Experiment.from_config(load_config(CONFIG))
     trees = random_population(make_pset("strict"), args.programs, 2, 4, random.Random(0))
     keys = list(dict.fromkeys(behaviour_key(t, "strict") for t in trees))
