@@ -85,3 +85,26 @@ def test_one_generation_of_quartiles_is_a_band_with_width_and_a_marked_median() 
     assert list(median.get_ydata()) == [20.0] * 3 and marked(median)
     assert legend_texts(ax) == ["quartiles", "median"]
     assert visible_ticks(ax) == [0.0]
+
+
+def test_the_report_of_runs_solved_in_generation_0_draws_their_curves(tmp_path, monkeypatch) -> None:
+    """``dogbot report`` on a sweep whose runs all stopped in generation 0: one point per curve."""
+    from dogbot.study.report import build_report
+    from dogbot.viz import study
+    from tests.study.test_report import write_run
+
+    for seed in (0, 1):
+        write_run(tmp_path / "runs" / "maze2" / f"seed-{seed}", name="maze2", seed=seed, solved_at=0)
+    figures = []
+    real = study.save_png
+
+    def keep(figure, out):  # type: ignore[no-untyped-def]
+        figures.append(figure)
+        return real(figure, out)
+
+    monkeypatch.setattr(study, "save_png", keep)
+    build_report([str(tmp_path / "runs")], tmp_path / "report.md", warn=lambda line: None)
+    (success_ax,), (fitness_ax,) = (f.axes for f in figures)
+    drawn = [line.get_label() for line in success_ax.lines if shows_something(line)]
+    assert drawn == legend_texts(success_ax) == ["maze2 (2 runs)"]
+    assert [line.get_label() for line in fitness_ax.lines if shows_something(line)] == ["median"]
