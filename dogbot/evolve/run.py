@@ -39,7 +39,7 @@ class RunHandle:
     experiment: Experiment
     state: RunState
     new: bool = False  # this call laid out the folder (a failed start removes it again)
-    validation_s: float = 0.0  # wall time of the records' validation at the end of ``advance``
+    validation_s: float = 0.0  # wall time of the records' validation at the end of ``advance`` (0: none ran)
 
 
 def default_out(config: ExperimentConfig, root: Path = Path("runs")) -> Path:
@@ -151,8 +151,8 @@ def advance(
         started = time.perf_counter()
         if validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,
                             evolution.key_of, local, validating):
+            handle.validation_s = time.perf_counter() - started
             handle.folder.save(state, handle.config, experiment.maze)
-        handle.validation_s = time.perf_counter() - started
     finish(handle)
     return state
 
