@@ -24,6 +24,7 @@ from dogbot.errors import DogbotError
 from dogbot.evolve.scoring import Evaluation, evaluate_key
 from dogbot.experiment import Experiment
 from dogbot.interrupt import check_interrupt, ignore_interrupts
+from dogbot.lifeline import die_with_parent
 
 _WORKER_EXPERIMENT: Experiment | None = None
 
@@ -64,6 +65,11 @@ def chunk_keys(keys: Sequence[Hashable], slots: int, *, share: int = GUIDED_SHAR
     return chunks
 
 
+def _init_child(parent: int, initializer: Callable[..., None], initargs: tuple[Any, ...]) -> None:
+    die_with_parent(parent)  # first: a kill -9 of the parent must not leave the pool behind
+    initializer(*initargs)
+
+
 def _ready(_: int) -> None:
     """A no-op task: submitting one per worker starts them all."""
 
@@ -88,9 +94,10 @@ def start_workers(workers: int, initializer: Callable[..., None], initargs: tupl
     display runs a thread, and forking a threaded process can deadlock the child.
     Ctrl-C goes to the whole process group, and a worker still importing would die
     of it and break the pool: one no-op task per worker creates them all now, with
-    SIGINT ignored from their first moment (``initializer`` should keep it so)."""
+    SIGINT ignored from their first moment (``initializer`` should keep it so).
+    Each worker exits when this process dies (``dogbot.lifeline``)."""
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=initializer, initargs=initargs)
+                               initializer=_init_child, initargs=(os.getpid(), initializer, initargs))
     with _sigint_ignored():
         started = [pool.submit(_ready, i) for i in range(workers)]
     for future in started:

@@ -4,47 +4,32 @@ Our own processes rather than a ProcessPoolExecutor because the parent needs
 their pids (to pass Ctrl-C on when it alone got the signal) and a channel for
 per-generation progress. Each worker defers SIGINT to safe points like
 ``dogbot evolve`` does, so an interrupted run loses at most the generation in
-progress, and it dies with the parent: a sweep killed with SIGKILL leaves no
-orphan still writing into run folders that a restarted sweep resumes.
+progress, and it dies with the parent (``dogbot.lifeline``): a sweep killed
+with SIGKILL leaves no orphan still writing into run folders that a restarted
+sweep resumes.
 """
 
 from __future__ import annotations
 
-import ctypes
 import multiprocessing
 import os
 import queue
 import signal
-import sys
 import traceback
 from collections.abc import Iterator, Sequence
 from typing import Any
 
 from dogbot.errors import DogbotError
 from dogbot.interrupt import check_interrupt, deferred_interrupts
+from dogbot.lifeline import die_with_parent
 from dogbot.study.runs import RunSpec, run_one
 
 Message = tuple[str, int, Any]  # (kind, index into the task list, payload)
 POLL_S = 0.2
 
 
-def _die_with_parent(parent: int) -> None:
-    if sys.platform.startswith("linux"):
-        try:
-            PR_SET_PDEATHSIG = 1
-            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
-        except (OSError, AttributeError):
-            pass  # the getppid checks below still catch it between generations
-    _check_parent(parent)
-
-
-def _check_parent(parent: int) -> None:
-    if os.getppid() != parent:
-        os._exit(1)
-
-
 def _worker(tasks: Any, results: Any, stop: Any, specs: Sequence[RunSpec], parent: int) -> None:
-    _die_with_parent(parent)
+    die_with_parent(parent)
     # The worker starts with SIGINT ignored (see LocalPool.__enter__); from here on it
     # is deferred. A Ctrl-C that came before is still seen: the parent sets ``stop`` too.
     with deferred_interrupts():
@@ -59,7 +44,6 @@ def _worker(tasks: Any, results: Any, stop: Any, specs: Sequence[RunSpec], paren
                 results.put(("start", index, None))
 
                 def progress(state: Any, index: int = index) -> None:
-                    _check_parent(parent)
                     results.put(("generation", index, state.log[-1]["generation"]))
 
                 outcome = run_one(specs[index], progress)

@@ -6,7 +6,6 @@ import json
 import shlex
 import signal
 import subprocess
-import time
 from pathlib import Path
 
 import click
@@ -16,7 +15,7 @@ from dogbot.cli import main
 from dogbot.evolve.run import advance, prepare
 
 from ..support.runs import log_rows
-from ..support.stopping import alive, start_stopped_at
+from ..support.stopping import start_stopped_at, survivors
 from .conftest import GENERATIONS, OVERRIDES, SMALL, run_results, sweep_args
 
 
@@ -106,13 +105,11 @@ def test_sweep_killed_with_sigkill_restarts_to_the_same_results(reference, confi
     out, pids = tmp_path / "killed", tmp_path / "pids"
     # A worker kills the sweep the moment one of its runs has saved generation 2.
     proc = start_stopped_at(sweep_args(configs, out, "--workers", "2", "--quiet"), 2, "SIGKILL", "parent", pids)
-    proc.communicate(timeout=300)
-    assert proc.returncode == -signal.SIGKILL
-    # The workers die with the parent: no orphan goes on writing into the folders.
-    deadline = time.monotonic() + 60
-    while any(alive(int(p.name)) for p in pids.iterdir()):
-        assert time.monotonic() < deadline, "a worker outlived the sweep it belonged to"
-        time.sleep(0.02)
+    # Not communicate(): orphans would hold its output pipes open.
+    assert proc.wait(timeout=300) == -signal.SIGKILL
+    # The workers (and the resource tracker) die with the parent: no orphan goes on writing into the folders.
+    assert survivors(pids, 10) == [], "a worker outlived the sweep it belonged to"
+    proc.communicate()
     states = [json.loads(c.read_text()) for c in out.glob("*/seed-*/checkpoint.json")]
     assert any(s["generation"] == 2 and not s["finished"] for s in states), "a run should have been stopped mid-way"
     result = CliRunner().invoke(main, sweep_args(configs, out, "--workers", "2", "--quiet"))

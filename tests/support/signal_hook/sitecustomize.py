@@ -6,6 +6,8 @@ included. With ``DOGBOT_TEST_SIGNAL=<generation>:<signal>:<self|parent>`` the
 process that saves a run's checkpoint for that generation (of a run that goes
 on) then sends the signal to itself or to its parent. A test thus stops a run
 at a chosen generation from inside, however fast or slow the machine is.
+With ``validation`` in place of the generation, the process that starts a
+pool of validation workers sends it once they are all running.
 
 With ``DOGBOT_TEST_PIDS=<folder>`` every process writes an empty file named by
 its pid there, so a test can wait until each of them has gone.
@@ -19,16 +21,38 @@ if _pids:
 
 _spec = os.environ.get("DOGBOT_TEST_SIGNAL")
 if _spec:
+    import functools
     import signal
 
-    from dogbot.evolve import runfolder
+    _at, _name, _target = _spec.split(":")
+    _parent = os.getppid()
 
-    _generation, _name, _target = _spec.split(":")
-    _save = runfolder.RunFolder.save
+    def _send() -> None:
+        if _target == "self":
+            os.kill(os.getpid(), getattr(signal, _name))
+        elif os.getppid() == _parent:  # never the init process an orphan was handed to
+            os.kill(_parent, getattr(signal, _name))
 
-    def _save_then_signal(self, state, config, maze):  # type: ignore[no-untyped-def]
-        _save(self, state, config, maze)
-        if state.generation == int(_generation) and not state.finished:
-            os.kill(os.getpid() if _target == "self" else os.getppid(), getattr(signal, _name))
+    if _at == "validation":
+        from dogbot.evolve import validation
 
-    runfolder.RunFolder.save = _save_then_signal
+        _start_workers = validation.start_workers
+
+        @functools.wraps(_start_workers)
+        def _start_workers_then_signal(*args, **kwargs):  # type: ignore[no-untyped-def]
+            pool = _start_workers(*args, **kwargs)
+            _send()
+            return pool
+
+        validation.start_workers = _start_workers_then_signal
+    else:
+        from dogbot.evolve import runfolder
+
+        _save = runfolder.RunFolder.save
+
+        def _save_then_signal(self, state, config, maze):  # type: ignore[no-untyped-def]
+            _save(self, state, config, maze)
+            if state.generation == int(_at) and not state.finished:
+                _send()
+
+        runfolder.RunFolder.save = _save_then_signal
