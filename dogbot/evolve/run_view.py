@@ -9,7 +9,9 @@ and the best fitness found so far in the run, as the closing summary does.
 
 from __future__ import annotations
 
+import shlex
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from rich.console import Console
@@ -76,7 +78,8 @@ class ProgressReporter:
 
 
 def summary(state: RunState, folder: str) -> str:
-    """The closing lines: outcome, best fitness with its validation, and the program as text."""
+    """The closing lines: outcome, best fitness with its validation, the program as text,
+    and the commands that look at the best program next."""
     lines = []
     last = state.log[-1] if state.log else None
     best = state.best
@@ -98,6 +101,10 @@ def summary(state: RunState, folder: str) -> str:
     hits = sum(row["cache_hits"] for row in state.log)
     lines.append(f"{evaluations} episodes evaluated, {hits} saved by the behaviour cache, {state.elapsed:.1f} s")
     lines.append(f"run folder: {folder}")
+    if best is not None:
+        program = shlex.quote(str(Path(folder) / "best.json"))
+        lines.append(f"next: dogbot replay {program}    (its episode, step by step)")
+        lines.append(f"      dogbot validate {program}    (on fresh noise seeds)")
     return "\n".join(lines)
 
 

@@ -1,6 +1,7 @@
 """End-to-end evolution on a small population: determinism, resume, outputs, stopping."""
 
 import json
+import shlex
 import signal
 
 import pytest
@@ -221,3 +222,18 @@ def test_bad_set_value_is_a_usage_error(small_config, tmp_path):
     result = CliRunner().invoke(main, ["evolve", str(small_config), "--set", "gp=[1", "--out", str(tmp_path / "r")])
     assert result.exit_code == 2
     assert result.output.startswith("Error: --set: gp: ") and "Traceback" not in result.output
+
+
+def test_evolve_ends_with_the_commands_that_look_at_its_best_program(small_config, tmp_path):
+    folder = tmp_path / "my run"  # a space: the printed commands must still run as given
+    result = CliRunner().invoke(main, ["evolve", str(small_config), "--out", str(folder), "--quiet", "--workers", "1"])
+    assert result.exit_code == 0, result.output
+    lines = result.output.splitlines()
+    hint = next(i for i, line in enumerate(lines) if line.startswith("next: "))
+    commands = [shlex.split(line.removeprefix("next: ").split("    (")[0]) for line in lines[hint:hint + 2]]
+    assert [c[:2] for c in commands] == [["dogbot", "replay"], ["dogbot", "validate"]]
+    assert all(c[2] == str(folder / "best.json") for c in commands)
+    replayed = CliRunner().invoke(main, commands[0][1:])
+    assert replayed.exit_code == 0 and "reproduces" in replayed.output, replayed.output
+    validated = CliRunner().invoke(main, [*commands[1][1:], "--trials", "3"])
+    assert validated.exit_code == 0 and "maze1: " in validated.output, validated.output
