@@ -101,7 +101,7 @@ def evolve(config_file, out, seed, generations, workers, resume, settings, sched
 @click.argument("directory", type=click.Path(file_okay=False))
 @domain_errors
 def init(directory: str) -> None:
-    """Copy the example configs and mazes into DIRECTORY to start from (files there are kept)."""
+    """Copy the example configs, mazes and calibration into DIRECTORY to start from (files there are kept)."""
     from dogbot.resources import init_examples
 
     written, kept = init_examples(directory)

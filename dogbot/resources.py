@@ -1,7 +1,7 @@
-"""The files dogbot ships: leg firmware, example mazes and configs.
+"""The files dogbot ships: leg firmware, example mazes, configs and calibration data.
 
 In a source checkout (and an editable install) they are the top-level
-``firmware/``, ``mazes/`` and ``configs/`` folders; a wheel carries copies as
+``firmware/``, ``mazes/``, ``configs/`` and ``calibration/`` folders; a wheel carries copies as
 package data in ``dogbot/_shipped/`` (see setup.py), found here through
 ``importlib.resources``. ``dogbot evolve maze1`` names a shipped config, and
 ``dogbot init DIR`` copies the examples for a user to edit.
@@ -15,8 +15,8 @@ from pathlib import Path
 from dogbot.atomic import write_bytes
 from dogbot.errors import ConfigError
 
-FOLDERS = ("firmware", "mazes", "configs")
-EXAMPLES = ("configs", "mazes")  # what ``dogbot init`` copies; the firmware is not for editing
+FOLDERS = ("firmware", "mazes", "configs", "calibration")
+EXAMPLES = ("configs", "mazes", "calibration")  # what ``dogbot init`` copies; the firmware is not for editing
 
 
 def shipped(folder: str) -> Path:
@@ -47,13 +47,13 @@ def resolve_config(name: str | Path) -> Path:
 
 
 def init_examples(directory: str | Path) -> tuple[list[Path], list[Path]]:
-    """Copy the example configs and mazes into ``directory``; files already there are kept.
+    """Copy the example configs, mazes and calibration into ``directory``; files already there are kept.
     Returns (written, kept)."""
     directory = Path(directory)
     written, kept = [], []
     for folder in EXAMPLES:
         source = shipped(folder)
-        for path in sorted(source.rglob("*.yaml")):
+        for path in sorted(p for p in source.rglob("*") if p.is_file()):
             target = directory / folder / path.relative_to(source)
             if target.exists():
                 kept.append(target)

@@ -25,16 +25,17 @@ def _setup_module():  # type: ignore[no-untyped-def]
 
 def test_the_wheel_copies_every_file_of_the_shipped_folders_new_ones_too(tmp_path: Path) -> None:
     source = tmp_path / "src"
-    for folder in ("firmware", "mazes", "configs"):
+    setup = _setup_module()
+    assert set(setup.SHIPPED) == set(resources.FOLDERS)
+    for folder in setup.SHIPPED:
         shutil.copytree(REPO / folder, source / folder, ignore=shutil.ignore_patterns("obj"))
     (source / "firmware" / "brain.s").write_text("; a program added later\n")
     (source / "firmware" / "build" / "brain.s19").write_text("S9030000FC\n")
     (source / "firmware" / "obj").mkdir()
     (source / "firmware" / "obj" / "scratch.o").write_text("")
-    setup = _setup_module()
     written = setup.copy_shipped(source, tmp_path / "wheel" / "dogbot" / "_shipped")
     names = {p.relative_to(tmp_path / "wheel" / "dogbot" / "_shipped").as_posix() for p in written}
-    expected = {p.relative_to(REPO).as_posix() for folder in ("firmware", "mazes", "configs")
+    expected = {p.relative_to(REPO).as_posix() for folder in setup.SHIPPED
                 for p in (REPO / folder).rglob("*") if p.is_file() and "obj" not in p.parts}
     assert expected | {"firmware/brain.s", "firmware/build/brain.s19"} == names
 
@@ -70,6 +71,15 @@ def test_init_copies_the_examples_and_keeps_what_is_there(tmp_path: Path) -> Non
     assert f"kept {tmp_path / 'p' / 'configs' / 'maze1.yaml'} (already there)" in result.output
     assert (tmp_path / "p" / "mazes" / "maze3.yaml").read_bytes() == (REPO / "mazes" / "maze3.yaml").read_bytes()
     assert (tmp_path / "p" / "configs" / "maze2.yaml").read_bytes() == (REPO / "configs" / "maze2.yaml").read_bytes()
+
+
+def test_init_copies_an_example_calibration_that_calibrate_reads(tmp_path: Path) -> None:
+    assert CliRunner().invoke(main, ["init", str(tmp_path / "p")]).exit_code == 0
+    example = tmp_path / "p" / "calibration" / "example.csv"
+    assert example.read_bytes() == (REPO / "calibration" / "example.csv").read_bytes()
+    result = CliRunner().invoke(main, ["calibrate", str(example), "-o", str(tmp_path / "gait.yaml")])
+    assert result.exit_code == 0, result.output
+    assert "FORW       10 " in result.output and (tmp_path / "gait.yaml").is_file()
 
 
 def test_the_firmware_build_reads_the_shipped_folder() -> None:

@@ -29,6 +29,14 @@ def test_virtual_robot_calibrates_back_to_its_gait(tmp_path: Path) -> None:
         assert abs(f.turn.sd - truth.turn_sd) < 4 * f.turn.sd_se + 0.005
 
 
+def test_the_shipped_example_is_what_port_sim_records(tmp_path: Path) -> None:
+    csv = tmp_path / "obs.csv"
+    measure("sim", csv, ["FORW", "BACK", "LEFT", "RIGHT"], 10, ask=_no_questions, say=lambda line: None)
+    example = (Path(__file__).resolve().parents[2] / "calibration" / "example.csv").read_text()
+    rows = [line for line in example.splitlines() if not line.startswith("#")]
+    assert rows == csv.read_text().splitlines()
+
+
 def _no_questions(question: str) -> str:
     raise AssertionError(f"the virtual robot should not ask: {question}")
 
