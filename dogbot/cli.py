@@ -237,18 +237,25 @@ def replay(best, port, seed, out, steps, show, sim_speed, trace) -> None:  # typ
 
 
 @main.command()
-@click.argument("best", metavar="BEST|FILE#N")
+@click.argument("best", metavar="[BEST|FILE#N]", required=False)
+@click.option("--program", metavar="TOKENS", help='A hand-written program instead of BEST, e.g. "IF_OR SR TS1 LEFT FORW".')
+@click.option("--config", "config_file", metavar="CONFIG", help="With --program: the config (a file or a shipped name, e.g. maze1).")
 @click.option("--trials", type=click.IntRange(min=1), help="Episodes per maze (default: the run's evolution.validation.trials, 100).")
 @click.option("--maze", "mazes", multiple=True, type=click.Path(dir_okay=False), help="Validate in this maze (repeatable; default: the program's own).")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. robot.gait.FORW.turn=-0.16.")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Draw the fan of all episodes' paths to this PNG.")
 @click.option("--workers", type=click.IntRange(min=1), help="Episode processes (default 1; the numbers do not change).")
 @domain_errors
-def validate(best, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
+def validate(best, program, config_file, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing."""
     from dogbot.evolve.validate_command import validate_command
 
-    validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, echo=click.echo)
+    if (best is None) == (program is None):
+        raise click.UsageError("give BEST, or --program TOKENS (not both)")
+    if (program is None) != (config_file is None):
+        raise click.UsageError("--program and --config CONFIG go together (a program file carries its own config)")
+    validate_command(best, program=program, config_file=config_file, trials=trials, mazes=mazes, settings=settings,
+                     out=out, workers=workers, echo=click.echo)
 
 
 @main.command()

@@ -42,7 +42,8 @@ from dogbot import __version__
 from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError
 from dogbot.gp.primitives import TYPINGS, make_pset
-from dogbot.gp.tokens import from_tokens
+from dogbot.gp.text import to_text
+from dogbot.gp.tokens import from_tokens, split_program_text
 from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.validation import config_error_from, read_json
 
@@ -176,6 +177,16 @@ def load_program(spec: str | Path) -> LoadedProgram:
     prefix, record = _entry(path, records, index or 0)
     tree, config = _parse_record(path, prefix, record, None)
     return LoadedProgram(record, tree, config, str(spec), old_record_note(str(spec), record))
+
+
+def program_from_text(text: str, config: ExperimentConfig, source: str = "--program") -> LoadedProgram:
+    """A hand-written program, ``"IF_NOT SL FORW LEFT"``, to run under ``config``: its
+    tokens are parsed for the config's ``gp.typing`` as a file's are, never evaluated."""
+    tokens = split_program_text(text)
+    typing = config.gp.typing
+    tree = from_tokens(tokens, make_pset(typing), config.gp.max_depth, source, key="token")
+    record = {"format": PROGRAM_FORMAT, "typing": typing, "program": tokens, "text": to_text(tree)}
+    return LoadedProgram(record, tree, config, source)
 
 
 def load_seed_programs(spec: str | Path, typing: str, max_depth: int) -> list[gp.PrimitiveTree]:

@@ -5,6 +5,7 @@ By default it runs the record's own maze and gait on the run's
 reproduces the record's ``validation`` block. ``--maze`` runs it in other
 mazes, ``--set`` under a changed config (a gait the program was not evolved
 with: the simulator-to-robot error), ``--out`` draws the fan of its paths.
+``--program`` validates a hand-written program under ``--config`` instead.
 """
 
 from __future__ import annotations
@@ -13,19 +14,22 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from dogbot.config import parse_settings, with_overrides
+from dogbot.config import load_config, parse_settings, with_overrides
 from dogbot.evolve.validation import Counts, ValidationResult, validate
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key
 from dogbot.interrupt import deferred_interrupts
 from dogbot.maze.model import Maze
-from dogbot.programfile import load_program
+from dogbot.programfile import load_program, program_from_text
+from dogbot.resources import resolve_config
 from dogbot.viz.fan import FanPanel, fan_plot
 
 
 def validate_command(
-    spec: str,
+    spec: str | None,
     *,
+    program: str | None = None,
+    config_file: str | None = None,
     trials: int | None = None,
     mazes: Sequence[str] = (),
     settings: Sequence[str] = (),
@@ -33,7 +37,18 @@ def validate_command(
     workers: int | None = None,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
-    loaded = load_program(spec)
+    """Validate the program in ``spec`` (a program file), or the hand-written ``program``
+    (tokens, e.g. ``"IF_NOT SL FORW LEFT"``) under ``config_file`` (a path or a shipped name)."""
+    if program is None:
+        assert spec is not None
+        loaded = load_program(spec)
+        label, config_source, key_prefix = loaded.source, loaded.source.partition("#")[0], "config."
+    else:
+        assert config_file is not None
+        config_path = resolve_config(config_file)
+        loaded = program_from_text(program, load_config(config_path))
+        label = f"{' '.join(loaded.record['program'])} (with {config_file})"
+        config_source, key_prefix = str(config_path), ""
     if loaded.note:
         echo(loaded.note)
     overrides = parse_settings(settings)
@@ -44,12 +59,12 @@ def validate_command(
         experiments = [Experiment.from_config(c, source=m) for c, m in zip(configs, mazes)]
     else:
         # Every maze of the record's run, each on its own.
-        experiments = Experiment.from_config(config, loaded.source.partition("#")[0], "config.").per_maze()
+        experiments = Experiment.from_config(config, config_source, key_prefix).per_maze()
     settings_ = config.evolution.validation
     n = trials or settings_.trials
     key = behaviour_key(loaded.tree, loaded.record["typing"])
     changed = ", ".join(f"{k}={v}" for k, v in overrides.items())
-    echo(f"validating {loaded.source}: {n} fresh episodes per maze" + (f", with {changed}" if changed else ""))
+    echo(f"validating {label}: {n} fresh episodes per maze" + (f", with {changed}" if changed else ""))
     with deferred_interrupts():
         result = validate(experiments, key, n, workers=workers or config.evaluation.workers or 1,
                           trajectories=out is not None)

@@ -17,6 +17,12 @@ from deap import gp
 from dogbot.errors import ConfigError
 
 
+def split_program_text(text: str) -> list[str]:
+    """``"IF_NOT SL FORW LEFT"``, comma-separated or a token list pasted from a
+    best.json, as its tokens. It only splits: ``from_tokens`` checks them."""
+    return text.translate(str.maketrans(",[]\"'", "     ")).split()
+
+
 def to_tokens(tree: gp.PrimitiveTree) -> list[str]:
     """The node names of ``tree`` in prefix order."""
     return [node.name for node in tree]

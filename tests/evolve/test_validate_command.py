@@ -86,3 +86,43 @@ def test_an_old_record_is_validated_with_a_note(best_file, tmp_path):
     code, output = validate(old, "--trials", "3")
     assert code == 0, output
     assert output.splitlines()[0].startswith(f"note: {old}: schema version 1")
+
+
+WALL_FOLLOWER_TEXT = "IF_OR SR TS1 LEFT IF_NOT SL FORW IF_NOT TS2 RIGHT LEFT"
+
+
+def test_a_hand_written_program_is_validated_under_a_shipped_config(best_file):
+    from dogbot.config import load_config
+    from dogbot.evolve.reference import WALL_FOLLOWER, program_key
+    from dogbot.evolve.validation import validate as run_validation
+    from dogbot.experiment import Experiment
+
+    code, output = validate("--program", WALL_FOLLOWER_TEXT, "--config", "maze1", "--trials", "6")
+    assert code == 0, output
+    experiment = Experiment.from_config(load_config(REPO / "configs" / "maze1.yaml"))
+    expected = run_validation([experiment], program_key(WALL_FOLLOWER), 6)
+    counts = expected.mazes[0]
+    assert f"maze1: {counts.successes}/6 reach the goal" in output
+    assert output.startswith(f"validating {WALL_FOLLOWER_TEXT} (with maze1): 6 fresh episodes")
+    # Pasted from a best.json's token list, the same program.
+    pasted = validate("--program", '["IF_OR", "SR", "TS1", "LEFT", "IF_NOT", "SL", "FORW", "IF_NOT", "TS2", "RIGHT", "LEFT"]',
+                      "--config", "maze1", "--trials", "6")
+    assert pasted == (code, output)
+
+
+@pytest.mark.parametrize("program, message", [
+    ("IF_OR SR TS1 LEFTT FORW", "token[3]: unknown token 'LEFTT'; expected one of IF_NOT"),
+    ("IF_OR SR TS1 LEFT", "token[0]: truncated program: IF_OR needs 4 arguments, got 3"),
+    ("IF_NOT FORW SL LEFT", "token[1]: FORW is an action where IF_NOT at token[0] needs a condition"),
+])
+def test_a_bad_hand_written_program_is_one_line(program, message):
+    code, output = validate("--program", program, "--config", "maze1")
+    assert code == 1 and output.count("\n") == 1, output
+    assert output.startswith("Error: --program: ") and message in output, output
+
+
+@pytest.mark.parametrize("args", [[], ["BEST", "--program", "FORW", "--config", "maze1"], ["--program", "FORW"],
+                                  ["BEST", "--config", "maze1"]])
+def test_program_and_config_go_together_instead_of_a_file(args):
+    code, output = validate(*args)
+    assert code == 2 and "Traceback" not in output, output
