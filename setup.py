@@ -1,4 +1,5 @@
-"""Build hook: a wheel carries the project's top-level ``firmware/``, ``mazes/``, ``configs/`` and ``calibration/``.
+"""Build hook: a wheel carries the project's top-level ``firmware/``, ``mazes/``, ``configs/``,
+``calibration/`` and ``programs/``.
 
 Those folders stay where the project keeps them; ``build_py`` copies every file
 in them (by glob, so new firmware sources and images need no change here) to
@@ -16,7 +17,7 @@ from pathlib import Path
 from setuptools import setup
 from setuptools.command.build_py import build_py
 
-SHIPPED = ("firmware", "mazes", "configs", "calibration")
+SHIPPED = ("firmware", "mazes", "configs", "calibration", "programs")
 SKIPPED = {"obj", "__pycache__"}  # scratch folders, never data
 
 

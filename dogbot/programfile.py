@@ -44,6 +44,7 @@ from dogbot.errors import ConfigError
 from dogbot.gp.primitives import TYPINGS, make_pset
 from dogbot.gp.text import to_text
 from dogbot.gp.tokens import from_tokens, split_program_text
+from dogbot.resources import resolve_program, shipped_programs
 from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.validation import config_error_from, read_json
 
@@ -171,9 +172,12 @@ def _entry(path: Path, records: list[tuple[str, dict[str, Any]]], index: int) ->
 
 
 def load_program(spec: str | Path) -> LoadedProgram:
-    """Load ``best.json``, a hall of fame (its best entry) or ``hall_of_fame.json#N``."""
+    """Load ``best.json``, a hall of fame (its best entry), ``hall_of_fame.json#N``
+    or a shipped reference program by name (``maze1-wall-follower``)."""
     path, index = split_spec(spec)
-    records = _records(path, read_json(path))
+    path = resolve_program(path)
+    missing = f"no such file, and no shipped program of that name (shipped: {', '.join(shipped_programs())})"
+    records = _records(path, read_json(path, missing=missing))
     prefix, record = _entry(path, records, index or 0)
     tree, config = _parse_record(path, prefix, record, None)
     return LoadedProgram(record, tree, config, str(spec), old_record_note(str(spec), record))

@@ -1,9 +1,11 @@
-"""The files dogbot ships: leg firmware, example mazes, configs and calibration data.
+"""The files dogbot ships: leg firmware, example mazes, configs, calibration data and
+reference programs.
 
 In a source checkout (and an editable install) they are the top-level
-``firmware/``, ``mazes/``, ``configs/`` and ``calibration/`` folders; a wheel carries copies as
+``firmware/``, ``mazes/``, ``configs/``, ``calibration/`` and ``programs/`` folders; a wheel carries copies as
 package data in ``dogbot/_shipped/`` (see setup.py), found here through
-``importlib.resources``. ``dogbot evolve maze1`` names a shipped config, and
+``importlib.resources``. ``dogbot evolve maze1`` names a shipped config,
+``dogbot replay maze1-wall-follower`` a shipped program, and
 ``dogbot init DIR`` copies the examples for a user to edit.
 """
 
@@ -15,7 +17,7 @@ from pathlib import Path
 from dogbot.atomic import write_bytes
 from dogbot.errors import ConfigError
 
-FOLDERS = ("firmware", "mazes", "configs", "calibration")
+FOLDERS = ("firmware", "mazes", "configs", "calibration", "programs")
 EXAMPLES = ("configs", "mazes", "calibration")  # what ``dogbot init`` copies; the firmware is not for editing
 
 
@@ -33,17 +35,36 @@ def shipped_configs() -> list[str]:
     return sorted(path.relative_to(root).with_suffix("").as_posix() for path in root.rglob("*.yaml"))
 
 
-def resolve_config(name: str | Path) -> Path:
-    """A config file path as given, or, when no such file exists and it is a relative
-    name (``maze1``, ``maze1.yaml``, ``paper/maze1``), the shipped config of that name."""
+def shipped_programs() -> list[str]:
+    """The shipped reference programs' names, e.g. ``maze1-wall-follower``."""
+    return sorted(path.stem for path in shipped("programs").glob("*.json"))
+
+
+def _named(folder: str, name: str | Path, suffix: str) -> Path | None:
+    """``name`` as given when such a file exists (or it is absolute), else the shipped
+    file of that name in ``folder`` (the suffix may be left out), else None."""
     path = Path(name)
     if path.exists() or path.is_absolute():
         return path
-    candidate = shipped("configs") / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
-    if candidate.is_file():
-        return candidate
-    raise ConfigError(f"no such config file, and no shipped config of that name "
-                      f"(shipped: {', '.join(shipped_configs())})", source=name)
+    candidate = shipped(folder) / (path if path.suffix == suffix else path.with_name(f"{path.name}{suffix}"))
+    return candidate if candidate.is_file() else None
+
+
+def resolve_config(name: str | Path) -> Path:
+    """A config file path as given, or, when no such file exists and it is a relative
+    name (``maze1``, ``maze1.yaml``, ``paper/maze1``), the shipped config of that name."""
+    found = _named("configs", name, ".yaml")
+    if found is None:
+        raise ConfigError(f"no such config file, and no shipped config of that name "
+                          f"(shipped: {', '.join(shipped_configs())})", source=name)
+    return found
+
+
+def resolve_program(name: str | Path) -> Path:
+    """A program file path as given, or, when no such file exists and it is a relative
+    name (``maze1-wall-follower``), the shipped program of that name; else the path
+    as given, for the reader to report."""
+    return _named("programs", name, ".json") or Path(name)
 
 
 def init_examples(directory: str | Path) -> tuple[list[Path], list[Path]]:

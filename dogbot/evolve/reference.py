@@ -12,6 +12,9 @@ the programs turn only on contact:
   touches, where a right turn would only wedge it.
 - ``left_on_contact`` (maze 2): any front contact turns it left.
 
+They ship as program files (``programs/*.json``, written by
+``write_reference_programs``), so ``dogbot replay maze1-wall-follower`` and
+``dogbot validate maze1-wall-follower`` run them by name.
 ``docs/reference-programs.md`` shows their fans. The test suite checks the
 rates on a few seeds; ``benchmarks/bench_reference.py`` on the full 100 and
 the random-program rates on 2000.
@@ -20,13 +23,21 @@ the random-program rates on 2000.
 from __future__ import annotations
 
 import random
-from typing import Final
+from pathlib import Path
+from typing import Any, Final
 
+from dogbot.atomic import write_json
+from dogbot.config import load_config
+from dogbot.evolve.scoring import evaluate_key
+from dogbot.evolve.validation import validate
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.gp.population import random_population
 from dogbot.gp.primitives import make_pset
+from dogbot.gp.text import to_text
 from dogbot.gp.tokens import from_tokens
+from dogbot.programfile import program_record
+from dogbot.resources import shipped
 
 WALL_FOLLOWER: Final = ["IF_OR", "SR", "TS1", "LEFT", "IF_NOT", "SL", "FORW", "IF_NOT", "TS2", "RIGHT", "LEFT"]
 LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
@@ -34,13 +45,57 @@ LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", 
 REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER}
 """Maze name -> the token list of its reference program (strict typing)."""
 
+SHIPPED_PROGRAMS: Final = {
+    "maze1-wall-follower": ("maze1", WALL_FOLLOWER),
+    "maze2-left-on-contact": ("maze2", LEFT_ON_CONTACT),
+    "maze3-wall-follower": ("maze3", WALL_FOLLOWER),
+}
+"""Name -> (shipped config, tokens) of the program files in the shipped ``programs/``
+folder, which ``replay``, ``validate`` and ``flash-brain`` take by name."""
+
 RANDOM_STREAM: Final = 3  # episode_seed stream of the random-program episodes
 
 
 def program_key(tokens: list[str]):  # type: ignore[no-untyped-def]
     """The behaviour key (dogbot.gp.controller) of a strict token list."""
-    tree = from_tokens(list(tokens), make_pset("strict"), 17, "reference program")
-    return behaviour_key(tree, "strict")
+    return behaviour_key(_tree(tokens), "strict")
+
+
+def _tree(tokens: list[str]):  # type: ignore[no-untyped-def]
+    return from_tokens(list(tokens), make_pset("strict"), 17, "reference program")
+
+
+def reference_record(name: str) -> dict[str, Any]:
+    """The program file of the shipped program ``name`` (SHIPPED_PROGRAMS), as a run's
+    best.json would hold it: scored under its shipped config on that run's
+    generation-0 seeds, with its validation block. Its maze is the shipped one,
+    ``../mazes/`` beside the ``programs/`` folder."""
+    config_name, tokens = SHIPPED_PROGRAMS[name]
+    config = load_config(shipped("configs") / f"{config_name}.yaml")
+    experiment = Experiment.from_config(config)
+    key = program_key(tokens)
+    seeds = [episode_seed(config.seed, 0, t) for t in range(config.evolution.trials)]
+    maze_file = f"../mazes/{Path(config.maze_files()[0]).name}"
+    record = program_record(
+        tokens=list(tokens), text=to_text(_tree(tokens)), typing="strict",
+        evaluation=evaluate_key(experiment, key, seeds).to_json(), generation=0,
+        config=config.with_mazes([maze_file], [experiment.maze.sha256]),
+        maze_name=experiment.maze.name, maze_sha256=experiment.maze.sha256, maze_file=maze_file,
+    )
+    settings = config.evolution.validation
+    record["validation"] = validate([experiment], key, settings.trials).to_json(settings.min_rate)
+    record["origin"] = "hand-written reference program (dogbot/evolve/reference.py)"
+    return record
+
+
+def write_reference_programs(folder: str | Path) -> list[Path]:
+    """Write every shipped program's file into ``folder`` (the source tree's ``programs/``)."""
+    written = []
+    for name in SHIPPED_PROGRAMS:
+        path = Path(folder) / f"{name}.json"
+        write_json(path, reference_record(name))
+        written.append(path)
+    return written
 
 
 def random_program_rate(experiment: Experiment, programs: int, seed: int = 0) -> float:

@@ -43,3 +43,38 @@ def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
 @pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_random_programs_rarely_reach_the_goal(name: str) -> None:
     assert random_program_rate(experiment(name), 150) <= 0.04
+
+
+SHIPPED = Path(__file__).resolve().parents[2] / "programs"
+
+
+def test_the_shipped_program_files_are_what_the_reference_programs_give_today() -> None:
+    """Regenerate them with dogbot.evolve.reference.write_reference_programs when this fails."""
+    import json
+
+    from dogbot.evolve.reference import SHIPPED_PROGRAMS, reference_record
+
+    assert sorted(p.stem for p in SHIPPED.glob("*.json")) == sorted(SHIPPED_PROGRAMS)
+    for name, (maze, tokens) in SHIPPED_PROGRAMS.items():
+        assert tokens == REFERENCE_PROGRAMS[maze]
+        stored = json.loads((SHIPPED / f"{name}.json").read_text())
+        fresh = json.loads(json.dumps(reference_record(name)))
+        assert {**stored, "dogbot_version": None} == {**fresh, "dogbot_version": None}, name
+
+
+def test_replay_and_validate_take_a_shipped_program_by_name(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from click.testing import CliRunner
+
+    from dogbot.cli import main
+
+    monkeypatch.chdir(tmp_path)  # nowhere near the shipped files
+    result = CliRunner().invoke(main, ["replay", "maze1-wall-follower"])
+    assert result.exit_code == 0, result.output
+    assert "reproduces the stored episode fitness" in result.output
+    result = CliRunner().invoke(main, ["validate", "maze2-left-on-contact", "--trials", "5"])
+    assert result.exit_code == 0, result.output
+    assert "maze2: 5/5 reach the goal" in result.output
+    result = CliRunner().invoke(main, ["replay", "maze9-wall-follower"])
+    assert result.exit_code == 1
+    assert result.output.strip() == ("Error: maze9-wall-follower: no such file, and no shipped program of that name "
+                                     "(shipped: maze1-wall-follower, maze2-left-on-contact, maze3-wall-follower)")
