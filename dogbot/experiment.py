@@ -15,7 +15,7 @@ import numpy as np
 
 from dogbot.config import ExperimentConfig
 from dogbot.episode.body import Body, Controller, Referee
-from dogbot.episode.fitness import paper_fitness
+from dogbot.episode.fitness import FitnessFunction, paper_fitness
 from dogbot.episode.runner import EpisodeResult, run_episode
 from dogbot.errors import ConfigError
 from dogbot.maze.loader import load_maze
@@ -45,6 +45,7 @@ class Experiment:
     config: ExperimentConfig
     maze: Maze
     others: tuple[Maze, ...] = ()  # the further mazes of a multi-maze config
+    score: FitnessFunction | None = None  # a custom fitness in place of the config's paper fitness
     _bodies: dict[int, MazeSim] = field(default_factory=dict, init=False, repr=False, compare=False)
 
     @classmethod
@@ -74,7 +75,7 @@ class Experiment:
         """One single-maze experiment per maze (validation reports each maze)."""
         if not self.others:
             return [self]
-        return [Experiment(self.config.for_maze(i), m) for i, m in enumerate(self.mazes)]
+        return [Experiment(self.config.for_maze(i), m, score=self.score) for i, m in enumerate(self.mazes)]
 
     def _distance(self, index: int):  # type: ignore[no-untyped-def]
         if self.config.fitness.distance_metric == "geodesic":
@@ -127,4 +128,6 @@ class Experiment:
         return run_episode(controller, body, self.config.episode.limits(), referee=referee, seed=seed, record=record)
 
     def fitness(self, result: EpisodeResult) -> float:
+        if self.score is not None:
+            return float(self.score(result))
         return paper_fitness(result, self.config.fitness.weights())

@@ -12,9 +12,14 @@ Distances are in cm.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from dogbot.episode.runner import EpisodeResult
+
+FitnessFunction = Callable[[EpisodeResult], float]
+"""A custom fitness (``dogbot.evolve.run.prepare(..., fitness=)``): one episode's
+result to a number, higher is better; the paper's is ``paper_fitness``."""
 
 
 @dataclass(frozen=True)

@@ -43,6 +43,9 @@ def make_evaluator(
         return LocalPool(experiment, workers)
     if backend != "dask":
         raise DogbotError(f"unknown evaluation backend {backend!r} (local or dask)", key="evaluation.backend")
+    if experiment.score is not None:
+        raise DogbotError("a custom fitness runs in the local pool only (a Dask worker cannot import it)",
+                          key="evaluation.backend")
     address = address or settings.address
     if not address:
         raise DogbotError("the dask backend needs a scheduler address (or --scheduler)", key="evaluation.address")

@@ -20,6 +20,7 @@ from contextlib import contextmanager
 from typing import Any
 
 from dogbot.config import ExperimentConfig
+from dogbot.episode.fitness import FitnessFunction
 from dogbot.errors import DogbotError
 from dogbot.evolve.scoring import Evaluation, evaluate_key
 from dogbot.experiment import Experiment
@@ -29,10 +30,11 @@ from dogbot.lifeline import die_with_parent
 _WORKER_EXPERIMENT: Experiment | None = None
 
 
-def _init_worker(config: dict[str, Any]) -> None:
+def _init_worker(config: dict[str, Any], score: FitnessFunction | None) -> None:
     global _WORKER_EXPERIMENT
     ignore_interrupts()
     _WORKER_EXPERIMENT = Experiment.from_config(ExperimentConfig.model_validate(config))
+    _WORKER_EXPERIMENT.score = score
 
 
 def _evaluate_chunk(keys: list[Hashable], seeds: tuple[int, ...]) -> list[Evaluation]:
@@ -128,7 +130,8 @@ class LocalPool:
 
     def _executor(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = start_workers(self.workers, _init_worker, (self.experiment.config.to_dict(),))
+            # A custom fitness travels by reference: a module-level function that the workers import.
+            self._pool = start_workers(self.workers, _init_worker, (self.experiment.config.to_dict(), self.experiment.score))
         return self._pool
 
     def evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int]) -> list[Evaluation]:

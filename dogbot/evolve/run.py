@@ -11,6 +11,7 @@ from typing import Any
 import pydantic
 
 from dogbot.config import EvolutionConfig, ExperimentConfig, load_config
+from dogbot.episode.fitness import FitnessFunction
 from dogbot.errors import ConfigError, UsageError
 from dogbot.evolve.backends import make_evaluator
 from dogbot.evolve.checkpoint import RunState
@@ -52,10 +53,17 @@ def prepare(
     generations: int | None = None,
     resume: str | Path | None = None,
     overrides: dict[str, Any] | None = None,
+    fitness: FitnessFunction | None = None,
 ) -> RunHandle:
-    """A new run from a config file, or the stopped run in ``resume``."""
+    """A new run from a config file (a path or a shipped name), or the stopped run in ``resume``.
+
+    ``fitness`` scores each episode instead of the config's paper fitness (a
+    module-level function when the run has several workers, which import it). The
+    run folder does not record it: resume such a run with the same ``fitness``."""
     if resume is not None:
-        return _reopen(RunFolder(Path(resume)), generations)
+        handle = _reopen(RunFolder(Path(resume)), generations)
+        handle.experiment.score = fitness
+        return handle
     assert config_file is not None
     config_file = resolve_config(config_file)  # a path, or a shipped config's name
     extra = dict(overrides or {})
@@ -77,7 +85,7 @@ def prepare(
         folder.discard()  # disk full half way, say: no half-made folder
         raise
     here = stored.with_mazes([m.source for m in experiment.mazes])
-    experiment = Experiment(here, experiment.maze, experiment.others)
+    experiment = Experiment(here, experiment.maze, experiment.others, score=fitness)
     return RunHandle(folder, stored, experiment, state, new=True)
 
 
