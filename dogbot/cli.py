@@ -100,7 +100,7 @@ def evolve(config_file, out, seed, generations, workers, resume, settings, sched
 @click.argument("directory", type=click.Path(file_okay=False))
 @domain_errors
 def init(directory: str) -> None:
-    """Copy the example configs and mazes into DIRECTORY to start from (files there are kept)."""
+    """Copy the example configs, mazes and calibration into DIRECTORY to start from (files there are kept)."""
     from dogbot.resources import init_examples
 
     written, kept = init_examples(directory)
@@ -239,7 +239,9 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
 
 
 @main.command()
-@click.argument("best", metavar="BEST|FILE#N")
+@click.argument("best", metavar="[BEST|FILE#N]", required=False)
+@click.option("--program", metavar="TOKENS", help='A hand-written program instead of BEST, e.g. "IF_OR SR TS1 LEFT FORW".')
+@click.option("--config", "config_file", metavar="CONFIG", help="With --program: the config (a file or a shipped name, e.g. maze1).")
 @click.option("--trials", type=click.IntRange(min=1), help="Episodes per maze (default: the run's evolution.validation.trials, 100).")
 @click.option("--maze", "mazes", multiple=True, type=click.Path(dir_okay=False), metavar="FILE|NAME",
               help="Validate in this maze, a file or a shipped maze's name (repeatable; default: the program's own).")
@@ -248,13 +250,19 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
               help="Draw the fan of all episodes' paths to this picture: .png, .svg, .pdf or .jpg.")
 @click.option("--workers", type=click.IntRange(min=1), help="Episode processes (default 1; the numbers do not change).")
 @domain_errors
-def validate(best, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
+def validate(best, program, config_file, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing.
 
-    BEST is a best.json, hall_of_fame.json#N (entries counted from 0) or a run folder."""
+    BEST is a best.json, hall_of_fame.json#N (entries counted from 0), a run folder or a shipped
+    reference program's name; --program TOKENS --config CONFIG validates a hand-written program."""
     from dogbot.evolve.validate_command import validate_command
 
-    validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, echo=click.echo)
+    if (best is None) == (program is None):
+        raise click.UsageError("give BEST, or --program TOKENS (not both)")
+    if (program is None) != (config_file is None):
+        raise click.UsageError("--program and --config CONFIG go together (a program file carries its own config)")
+    validate_command(best, program=program, config_file=config_file, trials=trials, mazes=mazes, settings=settings,
+                     out=out, workers=workers, echo=click.echo)
 
 
 @main.command()

@@ -45,11 +45,12 @@ from dogbot import __version__
 from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError
 from dogbot.gp.primitives import TYPINGS, make_pset
-from dogbot.gp.tokens import from_tokens
+from dogbot.gp.text import to_text
+from dogbot.gp.tokens import from_tokens, split_program_text
 from dogbot.maze.loader import load_maze
-from dogbot.resources import resolve_maze
+from dogbot.resources import resolve_maze, resolve_program, shipped_programs
 from dogbot.sim.simulator import MODEL_VERSION
-from dogbot.validation import config_error_from, read_bytes, read_json, read_yaml
+from dogbot.validation import MISSING, config_error_from, read_bytes, read_json, read_yaml
 
 SCHEMA_VERSION = 2
 READABLE_VERSIONS = (1, 2)  # 1 has no validation block; nothing else changed
@@ -157,7 +158,7 @@ def split_spec(spec: str | Path) -> tuple[Path, int | None]:
     return path, index
 
 
-def _read_records(path: Path) -> list[tuple[str, dict[str, Any]]]:
+def _read_records(path: Path, missing: str = MISSING) -> list[tuple[str, dict[str, Any]]]:
     """The program records of a best.json or hall_of_fame.json; a YAML file is named for what it is."""
     if path.suffix.lower() in (".yaml", ".yml"):
         data, _ = read_yaml(path)
@@ -167,7 +168,7 @@ def _read_records(path: Path) -> list[tuple[str, dict[str, Any]]]:
         what = "a maze, not a program (give it with --maze)" if isinstance(data, dict) and "start" in data else \
             "YAML, not a program"
         raise ConfigError(f"{what}; a program is a {BEST}, hall_of_fame.json#N or a run folder", source=path)
-    return _records(path, read_json(path))
+    return _records(path, read_json(path, missing=missing))
 
 
 def _records(path: Path, data: Any) -> list[tuple[str, dict[str, Any]]]:
@@ -224,13 +225,26 @@ def _entry(path: Path, records: list[tuple[str, dict[str, Any]]], index: int) ->
 
 
 def load_program(spec: str | Path) -> LoadedProgram:
-    """Load ``best.json``, a hall of fame (its best entry), ``hall_of_fame.json#N`` or a run folder's best.json."""
+    """Load ``best.json``, a hall of fame (its best entry), ``hall_of_fame.json#N``, a run folder's
+    best.json, or a shipped reference program by name (``maze1-wall-follower``)."""
     path, index = split_spec(spec)
-    records = _read_records(path)
+    path = resolve_program(path)
+    records = _read_records(path, missing=f"no such file, and no shipped program of that name "
+                                          f"(shipped: {', '.join(shipped_programs())})")
     prefix, record = _entry(path, records, index or 0)
     tree, config = _parse_record(path, prefix, record, None)
     source = str(path) + (f"#{index}" if index is not None else "")  # a run folder: its best.json
     return LoadedProgram(record, tree, config, source, old_record_note(source, record))
+
+
+def program_from_text(text: str, config: ExperimentConfig, source: str = "--program") -> LoadedProgram:
+    """A hand-written program, ``"IF_NOT SL FORW LEFT"``, to run under ``config``: its
+    tokens are parsed for the config's ``gp.typing`` as a file's are, never evaluated."""
+    tokens = split_program_text(text)
+    typing = config.gp.typing
+    tree = from_tokens(tokens, make_pset(typing), config.gp.max_depth, source, key="token")
+    record = {"format": PROGRAM_FORMAT, "typing": typing, "program": tokens, "text": to_text(tree)}
+    return LoadedProgram(record, tree, config, source)
 
 
 def load_seed_programs(spec: str | Path, typing: str, max_depth: int) -> list[gp.PrimitiveTree]:

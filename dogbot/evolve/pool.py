@@ -20,18 +20,21 @@ from contextlib import contextmanager
 from typing import Any
 
 from dogbot.config import ExperimentConfig
+from dogbot.episode.fitness import FitnessFunction
 from dogbot.errors import DogbotError
 from dogbot.evolve.scoring import Evaluation, evaluate_key
 from dogbot.experiment import Experiment
 from dogbot.interrupt import check_interrupt, ignore_interrupts
+from dogbot.lifeline import die_with_parent
 
 _WORKER_EXPERIMENT: Experiment | None = None
 
 
-def _init_worker(config: dict[str, Any]) -> None:
+def _init_worker(config: dict[str, Any], score: FitnessFunction | None) -> None:
     global _WORKER_EXPERIMENT
     ignore_interrupts()
     _WORKER_EXPERIMENT = Experiment.from_config(ExperimentConfig.model_validate(config))
+    _WORKER_EXPERIMENT.score = score
 
 
 def _evaluate_chunk(keys: list[Hashable], seeds: tuple[int, ...]) -> list[Evaluation]:
@@ -64,6 +67,11 @@ def chunk_keys(keys: Sequence[Hashable], slots: int, *, share: int = GUIDED_SHAR
     return chunks
 
 
+def _init_child(parent: int, initializer: Callable[..., None], initargs: tuple[Any, ...]) -> None:
+    die_with_parent(parent)  # first: a kill -9 of the parent must not leave the pool behind
+    initializer(*initargs)
+
+
 def _ready(_: int) -> None:
     """A no-op task: submitting one per worker starts them all."""
 
@@ -88,9 +96,10 @@ def start_workers(workers: int, initializer: Callable[..., None], initargs: tupl
     display runs a thread, and forking a threaded process can deadlock the child.
     Ctrl-C goes to the whole process group, and a worker still importing would die
     of it and break the pool: one no-op task per worker creates them all now, with
-    SIGINT ignored from their first moment (``initializer`` should keep it so)."""
+    SIGINT ignored from their first moment (``initializer`` should keep it so).
+    Each worker exits when this process dies (``dogbot.lifeline``)."""
     pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                               initializer=initializer, initargs=initargs)
+                               initializer=_init_child, initargs=(os.getpid(), initializer, initargs))
     with _sigint_ignored():
         started = [pool.submit(_ready, i) for i in range(workers)]
     for future in started:
@@ -121,7 +130,8 @@ class LocalPool:
 
     def _executor(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            self._pool = start_workers(self.workers, _init_worker, (self.experiment.config.to_dict(),))
+            # A custom fitness travels by reference: a module-level function that the workers import.
+            self._pool = start_workers(self.workers, _init_worker, (self.experiment.config.to_dict(), self.experiment.score))
         return self._pool
 
     def evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int]) -> list[Evaluation]:

@@ -10,7 +10,9 @@ and the best fitness found so far in the run, as the closing summary does.
 from __future__ import annotations
 
 import time
+import shlex
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 from rich.console import Console
@@ -103,8 +105,9 @@ class ProgressReporter:
 
 
 def summary(state: RunState, folder: str, validation_s: float = 0.0, wall_s: float | None = None) -> str:
-    """The closing lines: outcome, best fitness with its validation, the program as text, and the time
-    spent: evolving (all sessions of the run), validating at the end, and ``wall_s``, the command's."""
+    """The closing lines: outcome, best fitness with its validation, the program as text, the time
+    spent (evolving over all sessions of the run, validating at the end, and ``wall_s``, the
+    command's), and the commands that look at the best program next."""
     lines = []
     last = state.log[-1] if state.log else None
     best = state.best
@@ -131,6 +134,10 @@ def summary(state: RunState, folder: str, validation_s: float = 0.0, wall_s: flo
         seconds += f"; wall time {wall_s:.1f} s"
     lines.append(seconds)
     lines.append(f"run folder: {folder}")
+    if best is not None:
+        program = shlex.quote(str(Path(folder) / "best.json"))
+        lines.append(f"next: dogbot replay {program}    (its episode, step by step)")
+        lines.append(f"      dogbot validate {program}    (on fresh noise seeds)")
     return "\n".join(lines)
 
 
