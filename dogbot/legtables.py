@@ -1,4 +1,4 @@
-"""The leg boards' motion tables: the primitives' keyframes and the numbers they rest on.
+"""The leg boards' motion tables: the strokes' keyframes, the phase bit and the numbers they rest on.
 
 These are facts about the robot's legs, not about the link, so they sit below
 every layer: the firmware runs them (``firmware/legs.s`` repeats them as
@@ -54,21 +54,90 @@ A right leg mirrors positions (p -> 250 - p), so its limits mirror too."""
 STAND: Final = (125, 110, 125)
 """Pose at power-up and the target of STOP: hip centred, foot on the ground."""
 
-KEYFRAMES: Final = {
-    STOP: ((10, 125, 110, 125),),
-    FORWARD_SWING: ((4, 80, 160, 170), (6, 170, 160, 170), (4, 170, 110, 125)),
-    BACKWARD_SWING: ((14, 80, 110, 125),),
+# --------------------------------------------------------------------------
+# The step phase: one bit per leg board
+# --------------------------------------------------------------------------
+# Every ground stroke of the paper's primitives pushed the foot backwards, so
+# no phase table could walk the robot backwards or turn it in place (issue 17).
+# Each leg board therefore keeps a phase bit: the same swing command is an air
+# stroke or a ground stroke depending on it, and the bit toggles whenever a
+# swing starts. STOP (and code 3, the watchdog and every reset) puts the bit
+# back at the leg's start phase: the diagonal LF+RH starts in the air.
+
+AIR: Final = 0
+GROUND: Final = 1
+START_PHASE: Final = {"LF": AIR, "RF": GROUND, "LH": GROUND, "RH": AIR}
+"""The phase bit after STOP, per leg. The firmware derives it from the leg id
+(bit 0 XOR bit 1: LF 0 and RH 3 start in the air)."""
+
+STROKES: Final = ("STOP", "AIR_FORWARD", "GROUND_FORWARD", "AIR_BACK", "GROUND_BACK")
+"""Stroke names; a stroke's id is its index. Stroke 0 is what STOP (and code 3) runs."""
+AIR_FORWARD: Final = 1
+"""Lift the foot, carry it forward, set it down."""
+GROUND_FORWARD: Final = 2
+"""Push the foot forward along the floor: the body moves back."""
+AIR_BACK: Final = 3
+"""Lift the foot, carry it backward, set it down."""
+GROUND_BACK: Final = 4
+"""Push the foot back along the floor: the body moves forward."""
+
+STROKE_OF: Final = {
+    (FORWARD_SWING, AIR): AIR_FORWARD,
+    (FORWARD_SWING, GROUND): GROUND_FORWARD,
+    (BACKWARD_SWING, AIR): AIR_BACK,
+    (BACKWARD_SWING, GROUND): GROUND_BACK,
 }
-"""Per primitive: keyframes (frames, hip, shoulder, knee) in a left leg's frame.
-A primitive interpolates linearly from wherever the joints are to each target;
+"""The stroke a swing command runs, by (code, phase bit when it is taken up)."""
+
+
+def stroke_of(code: int, phase: int) -> int:
+    """The stroke a leg runs when it takes up ``code`` with its bit at ``phase``."""
+    if phase not in (AIR, GROUND):
+        raise ValueError(f"phase {phase} is neither AIR ({AIR}) nor GROUND ({GROUND})")
+    return STROKE_OF.get((code, phase), STOP)
+
+
+def phase_after(code: int, phase: int, leg: str) -> int:
+    """A leg's phase bit once it has taken up ``code``: a swing toggles it, anything else resets it."""
+    if (code, phase) in STROKE_OF:
+        return GROUND if phase == AIR else AIR
+    return START_PHASE[leg]
+
+
+def run_phase(codes: tuple[int, ...], phases: tuple[int, ...]) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """What the four legs (``LEGS`` order) run for one phase's codes from their bits, and their bits after."""
+    strokes = tuple(stroke_of(code, phase) for code, phase in zip(codes, phases))
+    after = tuple(phase_after(code, phase, leg) for code, phase, leg in zip(codes, phases, LEGS))
+    return strokes, after
+
+
+START_PHASES: Final = tuple(START_PHASE[leg] for leg in LEGS)
+"""The four legs' bits after an all-STOP, in ``LEGS`` order."""
+
+
+KEYFRAMES: Final = {
+    # Placeholders derived from the paper's two swings until the MuJoCo twin
+    # fixes the numbers: the air strokes are faster (12 frames) than the ground
+    # strokes (20 frames), which shortens two-leg support; the back strokes
+    # mirror the forward ones in the hip (h -> 250 - h).
+    STOP: ((10, 125, 110, 125),),
+    AIR_FORWARD: ((4, 80, 160, 170), (4, 170, 160, 170), (4, 170, 110, 125)),
+    GROUND_FORWARD: ((20, 170, 110, 125),),
+    AIR_BACK: ((4, 170, 160, 170), (4, 80, 160, 170), (4, 80, 110, 125)),
+    GROUND_BACK: ((20, 80, 110, 125),),
+}
+"""Per stroke id: keyframes (frames, hip, shoulder, knee) in a left leg's frame.
+A stroke interpolates linearly from wherever the joints are to each target;
 frame k of an n-frame keyframe sits at start + (target - start) * k // n
-(the division truncates toward the start). FORWARD_SWING lifts the foot, carries
-it forward and sets it down; BACKWARD_SWING pushes it back on the ground."""
+(the division truncates toward the start), every joint clamped to
+``JOINT_LIMITS`` every frame. A right leg mirrors every position (p -> 250 - p).
+``firmware/keyframes.inc`` is generated from this table
+(``python -m dogbot.flash.keyframes``)."""
 
 
-def primitive_frames(code: int) -> int:
-    """How many frames a primitive runs (PB0 high) — the BUSY time of one phase."""
-    return sum(frames for frames, *_ in KEYFRAMES[STOP if code == INVALID else code])
+def stroke_frames(stroke: int) -> int:
+    """How many frames a stroke runs (PB0 high): its share of a phase's BUSY time."""
+    return sum(frames for frames, *_ in KEYFRAMES[stroke])
 
 
 # --------------------------------------------------------------------------
@@ -81,10 +150,22 @@ F, B, S = FORWARD_SWING, BACKWARD_SWING, STOP
 
 PHASE_TABLE: Final[dict[str, tuple[tuple[int, int, int, int], ...]]] = {
     #          LF RF LH RH
-    "FORW": ((F, B, B, F), (B, F, F, B), (S, S, S, S)),
-    "BACK": ((B, F, F, B), (F, B, B, F), (S, S, S, S)),
-    "LEFT": ((F, B, F, B), (B, F, B, F), (S, S, S, S)),
-    "RIGHT": ((B, F, B, F), (F, B, F, B), (S, S, S, S)),
-    IDLE: ((S, S, S, S),),
+    "FORW": ((F, B, B, F), (B, F, F, B)),  # diagonal trot, the stance legs push back
+    "BACK": ((B, F, F, B), (F, B, B, F)),  # the stance legs push forward
+    "LEFT": ((B, B, F, F), (F, F, B, B)),  # right-side stance legs push back, left-side forward: CCW
+    "RIGHT": ((F, F, B, B), (B, B, F, F)),
+    IDLE: ((S, S, S, S), (S, S, S, S)),
 }
-"""Per behaviour (and IDLE): its phases, each a code per leg in ``LEGS`` order."""
+"""Per behaviour (and IDLE): its two phases, each a code per leg in ``LEGS`` order,
+played from every leg's start phase; after a whole cycle every bit is back there.
+IDLE is two all-STOP phases, so that a lone all-STOP phase (the resync the host
+and the brain strobe before a change of behaviour) differs from an IDLE cycle."""
+
+
+def cycle_strokes(behaviour: str) -> tuple[tuple[int, ...], ...]:
+    """The strokes each phase of ``behaviour``'s cycle runs, per leg, from the start phases."""
+    phases, played = START_PHASES, []
+    for codes in PHASE_TABLE[behaviour]:
+        strokes, phases = run_phase(codes, phases)
+        played.append(strokes)
+    return tuple(played)

@@ -15,7 +15,8 @@ The episode runs through the same ``run_episode`` as evaluation and replay:
 ``BrainSimBody`` is the body and ``BrainChooser`` the controller. The chooser
 does not evaluate the program: it presents the runner's reading on PC5..PC0
 and lets the emulated brain run until it strobes the first word of its next
-behaviour, and reports that behaviour. The body then lets the brain play the
+step (the resync all-STOP before a change of behaviour, else the cycle's first
+phase), checks that word, and reports the behaviour the brain chose. The body then lets the brain play the
 cycle to its end. The brain also applies the dead rule and the step limit
 itself; at the end the body checks that it ended for the runner's reason
 (there is no goal sensor: a goal ends the brain's episode by its button).
@@ -34,7 +35,7 @@ from dogbot.brain import BRAIN_SIM_PORT
 from dogbot.brain.image import BrainImage
 from dogbot.errors import ConfigError, HardwareError
 from dogbot.hardware import protocol as p
-from dogbot.hardware.gaits import behaviour_starting_with, cycle_seconds
+from dogbot.hardware.gaits import CYCLES, RESYNC, cycle_seconds, needs_resync
 
 try:
     from dogbot.hardware.hc11board import PIOC, PORTA, PORTB, REGS, Board, boot
@@ -173,6 +174,8 @@ class BrainSimBody:
         self.latencies: list[int] = []
         self._cycle_end: int | None = None
         """E cycles from the end of a cycle (new contacts on PC5..PC0) to the next behaviour's first strobe."""
+        self._previous: str | None = None
+        """The behaviour of the last cycle (None: none since the reset)."""
 
     def _rig(self) -> BrainRig:
         if self.rig is None:
@@ -187,7 +190,7 @@ class BrainSimBody:
     def reset(self, seed: int | None = None) -> Observation:
         """Power up the brain, let its all-STOP run out, start the maze, press the button."""
         self.rig = rig = BrainRig(self.image, self.sim)
-        self.end_reason = self._cycle_end = None
+        self.end_reason = self._cycle_end = self._previous = None
         rig.run_for(BOOT_S)
         rig.legs.reset(seed)
         observation = self._observe()
@@ -195,7 +198,7 @@ class BrainSimBody:
         return observation
 
     def choose(self, sensors: SensorTuple) -> str:
-        """Let the brain read ``sensors`` and run until it strobes its next behaviour's first word."""
+        """Let the brain read ``sensors`` and run until it strobes its next step's first word."""
         rig = self._rig()
         rig.set_sensors(sensors)
         before = len(rig.strobes)
@@ -211,9 +214,11 @@ class BrainSimBody:
         cycle, word = rig.strobes[before]
         if fell is not None and fell <= cycle:
             self.latencies.append(cycle - fell)
-        behaviour = behaviour_starting_with(word)
-        if behaviour is None:
-            raise HardwareError(f"the brain strobed 0x{word:02X}, which starts no behaviour", source=BRAIN_SIM_PORT)
+        behaviour = p.BRAIN_ACTIONS[rig.ram("prev")]  # the brain keeps its choice there while it plays it
+        first = RESYNC if needs_resync(self._previous, behaviour) else CYCLES[behaviour][0]
+        if word != first.word:
+            raise HardwareError(f"the brain chose {behaviour} after {self._previous or 'the reset'} but strobed "
+                                f"0x{word:02X} first, not 0x{first.word:02X}", source=BRAIN_SIM_PORT)
         return behaviour
 
     def step(self, action: str) -> Observation:
@@ -222,7 +227,7 @@ class BrainSimBody:
         done = len(rig.legs.cycles)
         rig.stop_on_cycle = True
         try:
-            rig.run_for(cycle_seconds(action) + 2.0)
+            rig.run_for(RESYNC.seconds + cycle_seconds(action) + 2.0)
         finally:
             rig.stop_on_cycle = False
         if len(rig.legs.cycles) == done or rig.legs.cycles[-1] != action:
@@ -230,6 +235,7 @@ class BrainSimBody:
             raise HardwareError(f"the brain chose {action} but the legs ran {played[0]} "
                                 f"(it ended: {rig.reason or 'no'})", source=BRAIN_SIM_PORT)
         self._cycle_end = cycles_at(rig.legs.busy_edges()[1])
+        self._previous = action
         return self._observe()
 
     def halt(self) -> None:

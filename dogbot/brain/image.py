@@ -2,7 +2,7 @@
 
 The firmware (``firmware/build/brain.s19``) ends at its ``data`` label; the
 data placed there is, at the offsets ``protocol.D_*``: the episode limits, the
-gait records generated from ``dogbot.hardware.gaits.GAITS`` (every phase's
+gait records generated from ``dogbot.hardware.gaits.CYCLES`` (every phase's
 word and its BUSY-fall timeout, the host's timeout in ticks), and the program:
 a strict program's 64-entry table (2 bits an entry, 16 bytes) or a loose
 program compiled to HC11 code (``dogbot.brain.compile``). Nothing is copied by
@@ -26,7 +26,7 @@ from dogbot.gp.loose import LooseController
 from dogbot.gp.table import READINGS, Table, truth_table
 from dogbot.gp.tokens import to_tokens
 from dogbot.hardware import protocol as p
-from dogbot.hardware.gaits import GAITS, phase_seconds
+from dogbot.hardware.gaits import CYCLES, Phase
 from dogbot.hardware.robot_body import BUSY_MARGIN_S
 from dogbot.vocabulary import ACTIONS
 
@@ -62,23 +62,26 @@ class Firmware:
         return self.data - p.EEPROM_BASE
 
 
-def fall_ticks(word: int) -> int:
+def fall_ticks(phase: Phase) -> int:
     """The BUSY-fall timeout of a phase in ticks: the host's (phase time + margin), +1 for the first tick."""
-    return math.ceil((phase_seconds(word) + BUSY_MARGIN_S) / p.BRAIN_TICK_S - 1e-9) + 1
+    return math.ceil((phase.seconds + BUSY_MARGIN_S) / p.BRAIN_TICK_S - 1e-9) + 1
 
 
 def gait_records() -> bytes:
-    """One record per ``protocol.BRAIN_ACTIONS`` entry, generated from ``GAITS``."""
+    """One record per ``protocol.BRAIN_ACTIONS`` entry, generated from ``gaits.CYCLES``.
+
+    The brain strobes the resync before a change of behaviour from the STOP
+    record's first phase (all-STOP and its timeout): ``gaits.RESYNC``."""
     out = bytearray()
     for name in p.BRAIN_ACTIONS:
-        words = GAITS[name]
-        if not 1 <= len(words) <= MAX_PHASES:
-            raise ValueError(f"{name} has {len(words)} phases; the brain plays 1..{MAX_PHASES}")
-        record = bytearray([len(words)])
-        for word in words:
-            ticks = fall_ticks(word)
+        phases = CYCLES[name]
+        if not 1 <= len(phases) <= MAX_PHASES:
+            raise ValueError(f"{name} has {len(phases)} phases; the brain plays 1..{MAX_PHASES}")
+        record = bytearray([len(phases)])
+        for phase in phases:
+            ticks = fall_ticks(phase)
             assert ticks <= 0xFF, "a phase timeout must fit one byte"
-            record += bytes([word, ticks])
+            record += bytes([phase.word, ticks])
         out += record.ljust(p.GAIT_RECORD, b"\0")
     return bytes(out)
 

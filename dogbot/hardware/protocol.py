@@ -9,7 +9,7 @@ Three layers:
 * the PC parallel port (data word, status and control bits with the
   inversions the PC hardware applies, the two sensor banks);
 * the leg boards (MC68HC11E9 at 2 MHz E clock: pins, frame, pulse widths,
-  joint limits, keyframe tables of the three primitives, the watchdog);
+  joint limits, the phase bit and the strokes' keyframe tables, the watchdog);
 * the flashing path (EEPROM map, bootstrap baud rates, talker frames).
 """
 
@@ -18,11 +18,17 @@ from __future__ import annotations
 from typing import Final
 
 from dogbot.legtables import (  # the leg boards' motion tables live below every layer: the twin reads them too
+    AIR,
+    AIR_BACK,
+    AIR_FORWARD,
     BACKWARD_SWING,
     E_CLOCK_HZ,
     FORWARD_SWING,
     FRAME_CYCLES,
     FRAME_S,
+    GROUND,
+    GROUND_BACK,
+    GROUND_FORWARD,
     INVALID,
     JOINT_LIMITS,
     KEYFRAMES,
@@ -30,8 +36,15 @@ from dogbot.legtables import (  # the leg boards' motion tables live below every
     POSITION_MAX,
     PRIMITIVES,
     STAND,
+    START_PHASE,
+    START_PHASES,
     STOP,
-    primitive_frames,
+    STROKE_OF,
+    STROKES,
+    phase_after,
+    run_phase,
+    stroke_frames,
+    stroke_of,
 )
 
 # --------------------------------------------------------------------------

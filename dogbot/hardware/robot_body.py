@@ -1,5 +1,9 @@
 """The robot behind a link as an episode body: one program step = one gait cycle.
 
+Before a cycle whose behaviour differs from the previous cycle's, the body
+strobes the resync all-STOP phase (``gaits.RESYNC``): the legs' phase bits are
+back at their start phases whatever a lost or extra strobe did to them.
+
 ``HardwareBody`` implements the episode runner's ``Body`` protocol, so a
 replay on the robot runs through the same ``run_episode`` as evolution. Its
 pose comes from an optional ``Tracker``: the virtual robot is its own tracker
@@ -14,7 +18,7 @@ import math
 from typing import Protocol
 
 from dogbot.errors import HardwareError
-from dogbot.hardware.gaits import GAITS, phase_seconds
+from dogbot.hardware.gaits import CYCLES, RESYNC, Phase, needs_resync
 from dogbot.hardware.link import Link
 from dogbot.robot import Observation
 
@@ -40,6 +44,8 @@ class HardwareBody:
         self.busy_margin = busy_margin
         self.halt_error: Exception | None = None
         """Set when the last halt could not write STOP (the port is gone)."""
+        self.previous: str | None = None
+        """The behaviour of the last cycle played (None: the legs are at their start phase)."""
 
     def _observe(self) -> Observation:
         sensors = self.link.read_sensors()
@@ -47,29 +53,32 @@ class HardwareBody:
             return Observation(sensors, math.nan, math.nan, math.nan)
         return Observation(sensors, *self.tracker.pose())
 
-    def _run_phase(self, word: int) -> None:
-        self.link.send(word)
-        seconds = phase_seconds(word)
-        if seconds > 0:
-            self.link.wait_started()
-        self.link.wait_idle(seconds + self.busy_margin)
+    def _run_phase(self, phase: Phase) -> None:
+        self.link.send(phase.word)
+        self.link.wait_started()
+        self.link.wait_idle(phase.seconds + self.busy_margin)
 
     def reset(self, seed: int | None = None) -> Observation:
-        """Stop the legs, let them settle, then (re)start the tracker's episode."""
-        self._run_phase(GAITS["STOP"][0])
+        """Stop the legs (every phase bit at its start), let them settle, then (re)start the tracker's episode."""
+        self.previous = None
+        self._run_phase(RESYNC)
         if self.tracker is not None:
             self.tracker.reset(seed)
         return self._observe()
 
     def step(self, action: str) -> Observation:
-        for word in GAITS[action]:
-            self._run_phase(word)
+        if needs_resync(self.previous, action):
+            self._run_phase(RESYNC)
+        for phase in CYCLES[action]:
+            self._run_phase(phase)
+        self.previous = action
         return self._observe()
 
     def halt(self) -> None:
         """All-STOP, strobed. Never raises: it runs in the runner's ``finally``, where an
         exception would hide the one that got us here; a failure is kept in ``halt_error``."""
         self.halt_error = None
+        self.previous = None  # STOP resets the phase bits (a failed write: the watchdog does)
         try:
             self.link.stop()
         except (OSError, HardwareError) as error:

@@ -6,17 +6,23 @@ the real host code. It models what the protocol specifies:
 
 * the boards latch the data word on the nSTROBE falling edge (control bit
   STROBE going 0 -> 1, the PC inverts it);
-* every leg runs its primitive for ``primitive_frames`` frames; BUSY (status,
-  inverted by the PC) is up while any leg runs;
+* every leg keeps its phase bit: a latched code runs the stroke
+  ``stroke_of(code, bit)`` for ``stroke_frames`` frames and moves the bit on
+  (``phase_after``); BUSY (status, inverted by the PC) is up while any leg runs;
 * SELECTIN picks the sensor bank shown on nERROR/SELECT/PAPEROUT/nACK;
-* a board that sees no strobe for ``WATCHDOG_S`` while walking runs STOP.
+* a board that sees no strobe for ``WATCHDOG_S`` while walking runs STOP,
+  which puts its bit back at its start phase.
 
-The body is a ``MazeSim``. The board recognises gait cycles from the words it
-latches (``gaits.GAITS``): when the last phase of a cycle finishes, the robot
-moves by one ``MazeSim.step(behaviour)``, exactly one simulator step per
-program step, so the gait noise is drawn from the same seeded generator in
-the same order as in a plain simulator replay. A cycle that is interrupted
-(a different word, or the watchdog) does not move the robot.
+The body is a ``MazeSim``. The board recognises gait cycles from the strokes
+the legs run (``gaits.CYCLES``), not from the words: the same word is a
+different phase of a different behaviour depending on the phase bits, and a
+leg put out of step by a lost strobe walks what its bits make it walk. When the
+last phase of a cycle finishes, the robot moves by one
+``MazeSim.step(behaviour)``, exactly one simulator step per program step, so
+the gait noise is drawn from the same seeded generator in the same order as in
+a plain simulator replay. A cycle that is interrupted (different strokes, or the
+watchdog) does not move the robot, and neither does a lone all-STOP phase (the
+resync before a change of behaviour; an IDLE cycle is two).
 
 Time is a ``SimClock``: virtual seconds advanced by the host's sleeps, so an
 episode is deterministic and may run faster than real time.
@@ -28,13 +34,18 @@ import math
 import time
 from collections.abc import Callable
 
-from dogbot.hardware.gaits import GAITS, behaviour_starting_with, phase_seconds
+from dogbot.hardware.gaits import CYCLES, Phase, behaviour_starting_with
 from dogbot.hardware.protocol import (
     CONTROL_SELECTIN,
     CONTROL_STROBE,
     FRAME_S,
+    LEGS,
+    START_PHASES,
+    STOP,
     WATCHDOG_S,
     control_byte,
+    decode_word,
+    run_phase,
     status_for,
 )
 from dogbot.sim.simulator import MazeSim
@@ -79,6 +90,11 @@ class VirtualBoard:
         self.control = control_byte(bank=0, strobe=False)
         self.latched: list[int] = []
         """Every word the leg boards latched, in order: what the legs were told."""
+        self.strokes: list[tuple[int, ...]] = []
+        """What the legs ran for each latched word (per leg, ``LEGS`` order): what they did."""
+        self.phases = START_PHASES
+        """Each leg's phase bit (``LEGS`` order), as it stands now."""
+        self._codes = (STOP,) * len(LEGS)
         self.cycles: list[str] = []
         """Every completed gait cycle (behaviour or IDLE): what moved the robot."""
         self.watchdog_trips = 0
@@ -142,25 +158,26 @@ class VirtualBoard:
         # Like the firmware, the legs start at their next 20 ms frame, not at the
         # strobe: BUSY rises then, so the host must wait for it to rise first.
         self._busy_from = (math.floor(now / FRAME_S) + 1) * FRAME_S
-        self._running_until = self._busy_from + phase_seconds(word)
-        self._parse(word)
+        decoded = decode_word(word)
+        self._codes = tuple(decoded[leg] for leg in LEGS)
+        strokes, self.phases = run_phase(self._codes, self.phases)
+        self.strokes.append(strokes)
+        self._running_until = self._busy_from + Phase(word, strokes).seconds
+        self._parse(strokes)
 
-    def _parse(self, word: int) -> None:
+    def _parse(self, strokes: tuple[int, ...]) -> None:
         if self._cycle is not None:
             name, index = self._cycle
-            if GAITS[name][index] == word:
-                self._cycle = (name, index + 1) if index + 1 < len(GAITS[name]) else None
+            if CYCLES[name][index].strokes == strokes:
+                self._cycle = (name, index + 1) if index + 1 < len(CYCLES[name]) else None
                 if self._cycle is None:
                     self._pending = name
                 return
-        self._cycle = None  # any other word breaks the cycle in progress
-        name = behaviour_starting_with(word)
+        self._cycle = None  # any other strokes break the cycle in progress
+        name = behaviour_starting_with(strokes)
         if name is None:
             return  # legs move, but not in any gait this robot knows: no step
-        if len(GAITS[name]) == 1:
-            self._pending = name
-        else:
-            self._cycle = (name, 1)
+        self._cycle = (name, 1)  # every cycle has two phases or more (gaits._check_tables)
 
     def _advance(self) -> None:
         """Catch up with the clock: finish a completed cycle, or trip the watchdog."""
@@ -169,9 +186,12 @@ class VirtualBoard:
             name, self._pending = self._pending, None
             self.sim.step(name)
             self.cycles.append(name)
-        if self._cycle is not None and now - self._last_strobe >= WATCHDOG_S:
+        if now - self._last_strobe >= WATCHDOG_S and any(code != STOP for code in self._codes):
+            # The boards left walking run STOP on their own: back to their start phase.
             self.watchdog_trips += 1
-            self._cycle = None  # the boards run STOP on their own
+            self.phases = START_PHASES  # (a leg whose last code was STOP is there already)
+            self._codes = (STOP,) * len(LEGS)
+            self._cycle = None
 
     # -- tracker and referee: the virtual robot knows where it is -----------
     def reset(self, seed: int | None = None) -> None:

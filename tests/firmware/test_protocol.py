@@ -63,8 +63,36 @@ def test_frames_sum_to_zero_and_carry_their_length() -> None:
             p.frame(p.CMD_WRITE, 0xB600, bad)
 
 
-def test_primitive_lengths_and_pulse_mapping() -> None:
-    assert p.primitive_frames(p.FORWARD_SWING) == 14
-    assert p.primitive_frames(p.INVALID) == p.primitive_frames(p.STOP) == 10
+def test_pulse_mapping_mirrors_right_legs() -> None:
     assert p.pulse_cycles(0, right=False) == 2000 and p.pulse_cycles(0, right=True) == 4000
     assert p.pulse_cycles(125, right=True) == p.pulse_cycles(125, right=False) == 3000
+
+
+def test_a_swing_runs_the_stroke_its_phase_bit_picks_and_toggles_the_bit() -> None:
+    swings = {(p.FORWARD_SWING, p.AIR): p.AIR_FORWARD, (p.FORWARD_SWING, p.GROUND): p.GROUND_FORWARD,
+              (p.BACKWARD_SWING, p.AIR): p.AIR_BACK, (p.BACKWARD_SWING, p.GROUND): p.GROUND_BACK}
+    for leg in p.LEGS:
+        for (code, phase), stroke in swings.items():
+            assert p.stroke_of(code, phase) == stroke
+            assert p.phase_after(code, phase, leg) == 1 - phase
+        for code in (p.STOP, p.INVALID):
+            for phase in (p.AIR, p.GROUND):
+                assert p.stroke_of(code, phase) == p.STOP
+                assert p.phase_after(code, phase, leg) == p.START_PHASE[leg]
+    assert [p.STROKES[s] for s in swings.values()] == ["AIR_FORWARD", "GROUND_FORWARD", "AIR_BACK", "GROUND_BACK"]
+    assert p.STROKES[p.STOP] == "STOP" and len(p.STROKES) == len(p.KEYFRAMES) == 5
+    with pytest.raises(ValueError):
+        p.stroke_of(p.FORWARD_SWING, 2)
+
+
+def test_the_diagonal_lf_rh_starts_in_the_air() -> None:
+    assert p.START_PHASE == {"LF": p.AIR, "RF": p.GROUND, "LH": p.GROUND, "RH": p.AIR}
+    assert p.START_PHASES == (p.AIR, p.GROUND, p.GROUND, p.AIR)
+    # The firmware's rule: start phase = bit 0 XOR bit 1 of the leg id.
+    assert all(p.START_PHASE[leg] == (i ^ i >> 1) & 1 for i, leg in enumerate(p.LEGS))
+
+
+def test_stroke_lengths_air_faster_than_ground() -> None:
+    assert p.stroke_frames(p.STOP) == 10
+    for air, ground in ((p.AIR_FORWARD, p.GROUND_BACK), (p.AIR_BACK, p.GROUND_FORWARD)):
+        assert p.stroke_frames(air) < p.stroke_frames(ground)  # a faster swing: shorter two-leg support
