@@ -3,14 +3,17 @@
 ; Runs from the 512-byte EEPROM at $B600; BUFFALO jumps here at reset when PE0
 ; is high. Each frame (20 ms) OC1 raises the three servo pins PA6..PA4 and its
 ; interrupt prepares that very frame: it takes a command latched from PC1:PC0 by
-; the STRA strobe, interpolates the primitive's keyframes, clamps every joint to
+; the STRA strobe, picks its stroke by the leg's phase bit (a swing runs an air
+; or a ground stroke and toggles the bit; STOP puts the bit back at the leg's
+; start phase), interpolates the stroke's keyframes, clamps every joint to
 ; its safe limits, mirrors the positions of a right-side leg, then sets OC2..OC4
 ; to drop the pins after the pulse widths and reports "running" on PB0. The
 ; work ends well inside the shortest pulse (1.2 ms), so a strobe anywhere in a
-; frame starts its primitive with the next frame. The main loop only sleeps and
+; frame starts its stroke with the next frame. The main loop only sleeps and
 ; feeds the COP after each interrupt (OC5 adds a half-frame wake-up).
 ; Protocol: firmware/PROTOCOL.md; the numbers below must equal
-; dogbot/hardware/protocol.py (tests/firmware/test_equates.py checks).
+; dogbot/hardware/protocol.py, and the stroke tables (keyframes.inc) are
+; generated from dogbot/legtables.py (tests/firmware/test_equates.py checks both).
 ;
 ; GNU as for m68hc11: "#$FF" is a symbol, so hex is written 0xFF; "*var" is
 ; direct addressing (RAM variables live in page 0); indexed offsets are 8-bit.
@@ -65,7 +68,7 @@
 ; ---- RAM variables (page 0) -------------------------------------------------
         .equ cmd,     0x00      ; command being run (or last run): 0..2
         .equ right,   0x01      ; 1 on a right-side leg: mirror every joint
-        .equ running, 0x02      ; 1 while a primitive has keyframes left
+        .equ running, 0x02      ; 1 while a stroke has keyframes left
         .equ kframe,  0x03      ; frames done in the current keyframe
         .equ silent,  0x04      ; frames since the last strobe (saturates)
         .equ joint,   0x06      ; joint index in the interpolation loop
@@ -74,8 +77,9 @@
         .equ kf,      0x0A      ; word: address of the current keyframe
         .equ start,   0x10      ; 3 bytes: positions when the keyframe began
         .equ cur,     0x13      ; 3 bytes: positions of the frame being prepared
-        .equ pend_w,  0x18      ; 3 words: pulse widths (E cycles) of this frame
         .equ pend_pb, 0x1E      ; PB0 value of this frame
+        .equ phase,   0x1F      ; the phase bit: 0 AIR, 1 GROUND (a swing picks its stroke by it)
+        .equ home,    0x20      ; the leg's start phase: bit 0 XOR bit 1 of its id (LF, RH: AIR)
         .equ STACK_TOP, 0x01FF
 
         .section .text
@@ -91,15 +95,15 @@ reset:
         ldx     #REGS
         ; Interrupts reach us through BUFFALO's RAM jump table.
         ldaa    #JMP_EXT
-        staa    PV_TOC1
-        staa    PV_TOC5
+        staa    *PV_TOC1
+        staa    *PV_TOC5
         staa    *PV_ILLOP
         staa    *PV_COP
         staa    *PV_CLM
         ldd     #oc1_isr
-        std     PV_TOC1+1
+        std     *PV_TOC1+1
         ldd     #oc5_isr
-        std     PV_TOC5+1
+        std     *PV_TOC5+1
         ; A COP reset, an illegal opcode or a clock-monitor fail restarts us cleanly.
         ldd     #reset
         std     *PV_ILLOP+1
@@ -110,8 +114,14 @@ reset:
         ldaa    leg_id
         cmpa    #3
         bhi     halt
+        tab
+        andb    #1
+        stab    *right          ; odd ids are right legs
+        inca                    ; bit 1 of id + 1 is bit 0 XOR bit 1 of the id
+        lsra
         anda    #1
-        staa    *right
+        staa    *home
+        staa    *phase
         ; Port C inputs, simple strobed mode, STRA falling edge, no interrupt.
         clr     DDRC,x
         clr     PIOC,x
@@ -119,16 +129,14 @@ reset:
         ldaa    PORTCL,x
         clr     PORTB,x
         ; Stand still at the STOP pose until told otherwise.
-        clr     cmd
-        clr     running
-        clr     silent
-        clr     pend_pb
-        ldy     #stand
-        ldaa    0,y
-        staa    *cur
-        ldaa    1,y
-        staa    *cur+1
-        ldaa    2,y
+        clra
+        staa    *cmd
+        staa    *running
+        staa    *silent
+        staa    *pend_pb
+        ldd     stand
+        std     *cur
+        ldaa    stand+2
         staa    *cur+2
         ; OC1 raises PA6..PA4 at each frame start; OC2..OC4 drop them.
         ldaa    #JOINT_PIN_MASK
@@ -177,22 +185,28 @@ prepare:
         clrb                    ; code 3 acts as STOP
         bra     begin
 no_strobe:
-        ldaa    *silent
-        cmpa    #0xFF
-        beq     1f
-        inca
-        staa    *silent
-1:      cmpa    #WATCHDOG_FRAMES
+        inc     silent          ; (it may wrap: only a walking leg can trip, and
+        ldaa    *silent         ; a strobe that starts it walking clears the count)
+        cmpa    #WATCHDOG_FRAMES
         blo     step
         tst     cmd            ; a leg left walking with no strobe for 1 s stops
         beq     step
         clrb
+; take up code B (0..2): STOP resets the phase bit, a swing reads and toggles it
 begin:
         stab    *cmd
-        ldx     #tables
-        aslb
+        aslb                    ; B = 2 * code
+        beq     1f
+        orab    *phase          ; a swing: B = 2 * code + the bit it is picked by
+        ldaa    *phase
+        eora    #1
+        bra     2f
+1:      ldaa    *home           ; STOP: back to the start phase
+2:      staa    *phase
+        ldx     #strokes        ; strokes[B] is the distance from itself to the stroke
         abx
-        ldx     0,x
+        ldab    0,x
+        abx
         stx     *kf
         bsr     keyframe
         ldaa    #1
@@ -202,7 +216,7 @@ step:
         clr     pend_pb
         tst     running
         beq     widths
-        inc     pend_pb        ; this frame's pulses belong to the primitive
+        inc     pend_pb        ; this frame's pulses belong to the stroke
         inc     kframe
         clr     joint
 next_joint:
@@ -230,12 +244,10 @@ next_joint:
 2:      addb    0,x             ; B = start +- quotient
         ; joint limits, in the firmware whatever the tables say
         pshx
-        ldx     #limits
-        ldaa    *joint
-        asla
-        psha
         tba
-        pulb
+        ldab    *joint
+        aslb
+        ldx     #limits
         abx
         cmpa    0,x
         bhs     3f
@@ -254,20 +266,19 @@ next_joint:
         ldaa    *kframe
         cmpa    0,x
         blo     widths
-        inx
-        inx
-        inx
-        inx
+        ldab    #4
+        abx
         stx     *kf
         bsr     keyframe
         tst     nframes+1
         bne     widths
         clr     running
 
-; pend_w[j] = 2000 + 8 * position, mirrored on a right leg
+; The pins fall at TOC2..TOC4 = frame start + 2000 + 8 * position, mirrored on a right leg
+; (written here, at the frame start, long after the last frame's pulses ended).
 widths:
         ldx     #cur
-        ldy     #pend_w
+        ldy     #REGS+TOC2
 5:      clra
         ldab    0,x
         tst     right
@@ -278,6 +289,7 @@ widths:
         lsld
         lsld
         addd    #PULSE_MIN_CYCLES
+        addd    REGS+TOC1       ; this frame's start
         std     0,y
         inx
         iny
@@ -300,22 +312,13 @@ keyframe:
         rts
 
 ; ---- interrupts -------------------------------------------------------------
-; Frame start: the pins just went high. Prepare this frame, schedule the falls.
+; Frame start: the pins just went high. Prepare this frame (it schedules the falls).
 oc1_isr:
         ldx     #REGS
         ldaa    #OC1F           ; write-one-to-clear only OC1F (no BCLR here)
         staa    TFLG1,x
         bsr     prepare
         ldx     #REGS
-        ldd     TOC1,x
-        addd    *pend_w
-        std     TOC2,x
-        ldd     TOC1,x
-        addd    *pend_w+2
-        std     TOC3,x
-        ldd     TOC1,x
-        addd    *pend_w+4
-        std     TOC4,x
         ldd     TOC1,x
         addd    #HALF_FRAME_CYCLES
         std     TOC5,x
@@ -332,23 +335,11 @@ oc5_isr:
         staa    REGS+TFLG1
         rti
 
-; ---- tables (left-leg frame; see KEYFRAMES in protocol.py) ------------------
-tables:
-        .word   stop_kf, forward_kf, backward_kf
-; keyframe: frames, hip, shoulder, knee; a 0-frame entry ends the primitive
-stop_kf:
-        .byte   10, 125, 110, 125
-        .byte   0
-forward_kf:
-        .byte   4, 80, 160, 170
-        .byte   6, 170, 160, 170
-        .byte   4, 170, 110, 125
-        .byte   0
-backward_kf:
-        .byte   14, 80, 110, 125
-        .byte   0
-stand:
-        .byte   125, 110, 125
+; ---- tables (left-leg frame) ------------------------------------------------
+; keyframe: frames, hip, shoulder, knee; a 0-frame entry ends the stroke.
+; `strokes`, the stroke tables and `stand` (STOP's target) are generated from
+; dogbot/legtables.py: rebuild with `python -m dogbot.flash.build`.
+        .include "keyframes.inc"
 limits:
         .byte   60, 190         ; hip low, high
         .byte   90, 180         ; shoulder

@@ -1,7 +1,10 @@
 """Assemble and link the leg firmware and the talker with GNU binutils for the 68HC11.
 
 The build is this module: ``python -m dogbot.flash.build [OUT_DIR]`` or
-``dogbot flash-legs --build-only``. It runs ``m68hc11-as``, ``m68hc11-ld`` with
+``dogbot flash-legs --build-only``. The maintainer's command
+(``python -m dogbot.flash.build``, no argument) first regenerates
+``firmware/keyframes.inc`` from ``dogbot.legtables`` (``dogbot.flash.keyframes``),
+so a change of keyframe numbers is that one command and a commit. It runs ``m68hc11-as``, ``m68hc11-ld`` with
 the linker scripts in ``firmware/`` and ``m68hc11-objcopy`` in a scratch
 directory, then writes ``<name>.s19`` and ``<name>.sym`` (``nm`` output, read by
 the tests) atomically. The output is deterministic, so ``firmware/build/`` holds
@@ -20,6 +23,7 @@ from pathlib import Path
 
 from dogbot.atomic import write_bytes
 from dogbot.errors import ConfigError
+from dogbot.flash.keyframes import write_include
 from dogbot.resources import shipped
 
 FIRMWARE_DIR = shipped("firmware")  # the checkout's firmware/, or the wheel's copy
@@ -130,8 +134,13 @@ def read_symbols(sym_text: str) -> dict[str, int]:
 
 
 def main(argv: list[str]) -> int:
-    """Command-line entry for maintainers: rebuild ``firmware/build`` (or a given dir)."""
-    out = Path(argv[0]) if argv else SHIPPED_DIR
+    """Command-line entry for maintainers: regenerate the stroke tables and rebuild ``firmware/build``
+    (or build into a given dir from the sources as they are)."""
+    if argv:
+        out = Path(argv[0])
+    else:
+        out = SHIPPED_DIR
+        print(f"wrote {write_include(FIRMWARE_DIR)}")
     for path in build_all(out):
         print(f"wrote {path}")
     return 0

@@ -33,7 +33,7 @@ def test_legs_image_fits_the_eeprom() -> None:
 
 @pytest.mark.usefixtures("toolchain")
 def test_an_image_too_large_fails_the_build_with_a_clear_message(tmp_path: Path) -> None:
-    for name in ("legs.s", "legs.ld", "cop.inc"):
+    for name in ("legs.s", "legs.ld", "cop.inc", "keyframes.inc"):
         shutil.copy(build.FIRMWARE_DIR / name, tmp_path / name)
     with open(tmp_path / "legs.s", "a") as source:
         source.write("        .space 64\n")

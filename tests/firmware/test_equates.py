@@ -1,4 +1,4 @@
-"""The firmware's numbers are the protocol module's numbers."""
+"""The firmware's numbers are the protocol module's numbers, and its stroke tables legtables' tables."""
 
 from __future__ import annotations
 
@@ -7,6 +7,7 @@ import re
 import bincopy
 import pytest
 
+from dogbot.flash import keyframes
 from dogbot.flash.build import FIRMWARE_DIR, SHIPPED_DIR
 from dogbot.hardware import protocol as p
 from dogbot.vocabulary import ACTIONS, IDLE, SENSORS
@@ -49,19 +50,47 @@ def test_pins_and_derived_values_match() -> None:
     assert p.REPLY_WRITE == p.CMD_WRITE | 0x20 and p.REPLY_READ == p.CMD_READ | 0x20  # the talker's ORA #$20
 
 
+def _stroke_at(image: bincopy.BinFile, address: int) -> tuple[tuple[int, ...], ...]:
+    """The keyframes stored from ``address`` up to the 0-frame byte that ends a stroke."""
+    keyframes = []
+    while image[address] != 0:
+        keyframes.append(tuple(image[address : address + 4]))
+        address += 4
+    return tuple(keyframes)
+
+
+def test_the_committed_stroke_tables_are_generated_from_legtables() -> None:
+    committed = (FIRMWARE_DIR / keyframes.INCLUDE).read_text()
+    assert committed == keyframes.keyframes_inc(), "run: python -m dogbot.flash.build"
+    assert '.include "keyframes.inc"' in (FIRMWARE_DIR / "legs.s").read_text()
+
+
 def test_tables_in_the_image_are_the_protocol_tables(legs_symbols: dict[str, int]) -> None:
     image = bincopy.BinFile(str(SHIPPED_DIR / "legs.s19"))
-    names = {p.STOP: "stop_kf", p.FORWARD_SWING: "forward_kf", p.BACKWARD_SWING: "backward_kf"}
-    for code, keyframes in p.KEYFRAMES.items():
-        size = 4 * len(keyframes) + 1
-        raw = image[legs_symbols[names[code]] : legs_symbols[names[code]] + size]
-        assert tuple(tuple(raw[i : i + 4]) for i in range(0, size - 1, 4)) == keyframes
-        assert raw[-1] == 0
-    assert tuple(image[legs_symbols["stand"] : legs_symbols["stand"] + 3]) == p.STAND
+    for stroke, expected in p.KEYFRAMES.items():
+        assert _stroke_at(image, legs_symbols[keyframes.label(stroke)]) == expected, p.STROKES[stroke]
+    # The (code, phase) -> stroke map: byte 2 * code + phase of `strokes`, a distance from itself.
+    strokes = legs_symbols["strokes"]
+    for code in (p.STOP, p.FORWARD_SWING, p.BACKWARD_SWING):
+        for phase in (p.AIR, p.GROUND):
+            entry = strokes + 2 * code + phase
+            assert _stroke_at(image, entry + image[entry]) == p.KEYFRAMES[p.stroke_of(code, phase)], (code, phase)
+    assert tuple(image[legs_symbols["stand"] : legs_symbols["stand"] + 3]) == p.STAND == p.KEYFRAMES[p.STOP][-1][1:]
     raw = image[legs_symbols["limits"] : legs_symbols["limits"] + 6]
     assert tuple((raw[i], raw[i + 1]) for i in range(0, 6, 2)) == p.JOINT_LIMITS
     assert legs_symbols["leg_id"] == p.LEG_ID_ADDRESS
     assert image[p.LEG_ID_ADDRESS] == p.LEG_ID_UNSET
+
+
+@pytest.mark.parametrize("leg_id", range(len(p.LEGS)))
+def test_the_firmware_starts_each_leg_at_its_start_phase(legs_s19: bytes, legs_symbols: dict[str, int],
+                                                         leg_id: int) -> None:
+    from dogbot.hardware.hc11board import leg_board
+
+    board = leg_board(legs_s19, leg_id)
+    board.run_for(0.05)
+    start = p.START_PHASE[p.LEGS[leg_id]]
+    assert board.read(legs_symbols["home"])[0] == board.read(legs_symbols["phase"])[0] == start
 
 
 def test_tables_stay_inside_the_limits() -> None:

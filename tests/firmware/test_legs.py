@@ -1,10 +1,12 @@
-"""The shipped leg firmware, executed: PWM, primitives, strobe, PB0, watchdog, mirroring, limits."""
+"""The shipped leg firmware, executed: PWM, strokes and the phase bit, strobe, PB0, watchdog, mirroring, limits."""
 
 from __future__ import annotations
 
 import pytest
 
+from dogbot.flash.keyframes import label
 from dogbot.hardware import protocol as p
+from dogbot.legtables import PHASE_TABLE, cycle_strokes
 from dogbot.hardware.hc11board import (
     VECTOR_CLOCK,
     VECTOR_COP,
@@ -17,6 +19,12 @@ from .frames import Frame, first_after, frames, primitive, widths
 
 FRAME = p.FRAME_CYCLES
 RIGHT_IDS = (1, 3)
+LEG_IDS = range(len(p.LEGS))
+
+
+def first_stroke(leg_id: int, code: int) -> int:
+    """The stroke a freshly reset leg runs for ``code``: picked by its start phase."""
+    return p.stroke_of(code, p.START_PHASE[p.LEGS[leg_id]])
 
 
 def strobed(s19: bytes, leg_id: int, code: int, *, phase: float = 0.5, after: float = 0.6) -> tuple[Board, int]:
@@ -40,14 +48,14 @@ def test_idle_board_holds_stand_pose_with_20ms_frames(legs_s19: bytes) -> None:
     assert {f.running for f in seen} == {0}
 
 
-@pytest.mark.parametrize("leg_id", [0, 1])
+@pytest.mark.parametrize("leg_id", LEG_IDS)
 @pytest.mark.parametrize("code", [p.FORWARD_SWING, p.BACKWARD_SWING, p.STOP])
-def test_primitive_follows_its_keyframes_and_pb0_runs_exactly_with_it(legs_s19: bytes, leg_id: int, code: int) -> None:
-    board, when = strobed(legs_s19, leg_id, code)
+def test_a_stroke_follows_its_keyframes_and_pb0_runs_exactly_with_it(legs_s19: bytes, leg_id: int, code: int) -> None:
+    board, when = strobed(legs_s19, leg_id, code, after=0.8)
     seen = frames(board)
     first = first_after(seen, when)
     assert seen[first].start - when < FRAME  # starts on the very next frame
-    expected = primitive(p.STAND, p.KEYFRAMES[code])
+    expected = primitive(p.STAND, p.KEYFRAMES[first_stroke(leg_id, code)])
     right = leg_id in RIGHT_IDS
     got = seen[first : first + len(expected)]
     assert [f.widths for f in got] == [widths(pose, right=right) for pose in expected]
@@ -76,9 +84,10 @@ def test_strobe_anywhere_in_a_frame_starts_the_next_frame(legs_s19: bytes, phase
     assert seen[first].widths != seen[first - 1].widths
 
 
-def test_right_leg_mirrors_every_joint(legs_s19: bytes) -> None:
-    left, _ = strobed(legs_s19, 2, p.FORWARD_SWING)
-    right, _ = strobed(legs_s19, 3, p.FORWARD_SWING)
+@pytest.mark.parametrize(("left_id", "right_id"), [(0, 3), (2, 1)])  # pairs with the same start phase
+def test_right_leg_mirrors_every_joint(legs_s19: bytes, left_id: int, right_id: int) -> None:
+    left, _ = strobed(legs_s19, left_id, p.FORWARD_SWING)
+    right, _ = strobed(legs_s19, right_id, p.FORWARD_SWING)
     total = 2 * p.PULSE_MIN_CYCLES + p.CYCLES_PER_UNIT * p.POSITION_MAX
     pairs = list(zip(frames(left), frames(right)))
     assert len(pairs) > 30
@@ -89,7 +98,7 @@ def test_right_leg_mirrors_every_joint(legs_s19: bytes) -> None:
 
 def test_invalid_code_acts_as_stop(legs_s19: bytes) -> None:
     board, _ = strobed(legs_s19, 0, p.FORWARD_SWING, after=0.5)
-    swung = primitive(p.STAND, p.KEYFRAMES[p.FORWARD_SWING])[-1]
+    swung = primitive(p.STAND, p.KEYFRAMES[first_stroke(0, p.FORWARD_SWING)])[-1]
     when = board.cycles
     board.strobe(p.INVALID)
     board.run_for(0.4)
@@ -110,7 +119,7 @@ def test_watchdog_stops_a_walking_leg_after_one_second(legs_s19: bytes) -> None:
     stop_at = seen[runs[1]].start
     assert p.WATCHDOG_S <= (stop_at - when) / p.E_CLOCK_HZ <= p.WATCHDOG_S + 2 * p.FRAME_S
     assert runs[1] - first == p.WATCHDOG_FRAMES
-    back = primitive(p.STAND, p.KEYFRAMES[p.BACKWARD_SWING])[-1]
+    back = primitive(p.STAND, p.KEYFRAMES[first_stroke(0, p.BACKWARD_SWING)])[-1]
     expected = primitive(back, p.KEYFRAMES[p.STOP])
     assert [f.widths for f in seen[runs[1] : runs[1] + len(expected)]] == [widths(q, right=False) for q in expected]
 
@@ -134,22 +143,26 @@ def test_unset_leg_id_drives_no_servo_and_still_feeds_the_cop(legs_s19: bytes) -
     assert board.pb0_at(board.cycles) == 0
 
 
-def test_joint_limits_hold_whatever_the_tables_say(legs_s19: bytes, legs_symbols: dict[str, int]) -> None:
-    board = leg_board(legs_s19, 1)
+@pytest.mark.parametrize("leg_id", [0, 1])
+def test_joint_limits_hold_whatever_the_tables_say(legs_s19: bytes, legs_symbols: dict[str, int], leg_id: int) -> None:
+    board = leg_board(legs_s19, leg_id)
+    stroke = first_stroke(leg_id, p.FORWARD_SWING)
     wild = (250, 0, 250)
-    board.write(legs_symbols["forward_kf"] + 1, bytes(wild))  # first keyframe, out of every limit
+    board.write(legs_symbols[label(stroke)] + 1, bytes(wild))  # first keyframe, out of every limit
     board.run_until(5 * FRAME)
     when = board.cycles
     board.strobe(p.FORWARD_SWING)
-    board.run_for(0.5)
-    table = ((4, *wild),) + p.KEYFRAMES[p.FORWARD_SWING][1:]
+    board.run_for(0.8)
+    first_frames = p.KEYFRAMES[stroke][0][0]
+    table = ((first_frames, *wild),) + p.KEYFRAMES[stroke][1:]
     expected = primitive(p.STAND, table)
-    assert expected[3] == tuple(hi if w else lo for w, (lo, hi) in zip(wild, p.JOINT_LIMITS))
+    assert expected[first_frames - 1] == tuple(hi if w else lo for w, (lo, hi) in zip(wild, p.JOINT_LIMITS))
     seen = frames(board)
     got = [f.widths for f in seen]
     first = first_after(seen, when)
-    assert got[first : first + len(expected)] == [widths(q, right=True) for q in expected]
-    assert_sane(seen, right=True)
+    right = leg_id in RIGHT_IDS
+    assert got[first : first + len(expected)] == [widths(q, right=right) for q in expected]
+    assert_sane(seen, right=right)
 
 
 def test_a_cop_reset_restarts_the_leg_through_its_pseudo_vector(legs_s19: bytes, legs_symbols: dict[str, int]) -> None:
@@ -202,3 +215,84 @@ def test_frame_work_ends_before_the_shortest_pulse(legs_s19: bytes) -> None:
     latest = max(c - f.start for f in frames(board) for c, _ in board.portb_writes if 0 <= c - f.start < FRAME)
     shortest = min(min(f.widths) for f in frames(board))
     assert latest < shortest
+
+
+# ---- the phase bit: every (code, phase) runs its stroke, as dogbot.legtables says ------------
+
+WATCHDOG, COP = "watchdog", "cop"
+
+
+def play(s19: bytes, leg_id: int, events: list[int | str]) -> list[int]:
+    """Strobe codes one after another (each once the last stroke is over), or let the watchdog
+    trip, or reset the board through the COP; check every stroke frame by frame against the model
+    (``stroke_of``/``phase_after`` from the start phase, ``primitive`` for the frames). Returns
+    the strokes the model expected, so a test can also say which."""
+    leg, right = p.LEGS[leg_id], leg_id in RIGHT_IDS
+    board = leg_board(s19, leg_id)
+    board.run_until(5 * FRAME + FRAME // 2)
+    phase, pose, code_last = p.START_PHASE[leg], p.STAND, p.STOP
+    checks, strokes = [], []
+    for event in events:
+        when = board.cycles
+        if event == COP:
+            board.reset_through(VECTOR_COP)
+            board.run_for(0.1)
+            phase, pose, code_last = p.START_PHASE[leg], p.STAND, p.STOP  # a restart stands at once
+            checks.append((board.cycles, [p.STAND] * 3, False))
+            board.run_for(0.1)
+            continue
+        if event == WATCHDOG:
+            assert code_last != p.STOP, "the watchdog trips only a walking leg"
+            stroke, phase, code_last = p.STOP, p.START_PHASE[leg], p.STOP
+            board.run_for(p.WATCHDOG_S + 0.3)
+            trip = True
+        else:
+            stroke = p.stroke_of(event, phase)
+            phase = p.phase_after(event, phase, leg)
+            code_last = p.STOP if event == p.INVALID else event
+            board.strobe(event)
+            board.run_for((p.stroke_frames(stroke) + 3) * p.FRAME_S)
+            trip = False
+        expected = primitive(pose, p.KEYFRAMES[stroke])
+        pose = expected[-1]
+        strokes.append(stroke)
+        checks.append((when, expected, trip))
+    seen = frames(board)
+    for when, expected, trip in checks:
+        first = first_after(seen, when)
+        if trip:  # the watchdog's STOP starts where PB0 rises again
+            first = next(i for i in range(first, len(seen)) if seen[i].running and not seen[i - 1].running)
+        got = [f.widths for f in seen[first : first + len(expected)]]
+        assert got == [widths(q, right=right) for q in expected]
+    if COP not in events:  # a restart begins a new frame train
+        assert_sane(seen, right=right)
+    return strokes
+
+
+@pytest.mark.parametrize("leg_id", LEG_IDS)
+@pytest.mark.parametrize("code", [p.FORWARD_SWING, p.BACKWARD_SWING])
+def test_a_swing_toggles_the_phase_bit(legs_s19: bytes, leg_id: int, code: int) -> None:
+    start = p.START_PHASE[p.LEGS[leg_id]]
+    strokes = play(legs_s19, leg_id, [code, code, code])
+    assert strokes == [p.stroke_of(code, start), p.stroke_of(code, 1 - start), p.stroke_of(code, start)]
+    assert strokes[0] != strokes[1]  # one is the air stroke, the other the ground stroke
+
+
+@pytest.mark.parametrize("leg_id", LEG_IDS)
+@pytest.mark.parametrize("restore", [p.STOP, p.INVALID, WATCHDOG, COP])
+def test_stop_invalid_watchdog_and_reset_put_the_bit_back_at_the_start_phase(
+        legs_s19: bytes, leg_id: int, restore: int | str) -> None:
+    strokes = play(legs_s19, leg_id, [p.FORWARD_SWING, restore, p.FORWARD_SWING])
+    assert strokes[0] == strokes[-1] == first_stroke(leg_id, p.FORWARD_SWING)  # not the other phase's stroke
+
+
+@pytest.mark.parametrize("leg_id", LEG_IDS)
+def test_each_leg_plays_its_column_of_every_cycle(legs_s19: bytes, leg_id: int) -> None:
+    """A leg's codes of every behaviour, cycle after cycle, with the resync between behaviours."""
+    events: list[int | str] = []
+    expected: list[int] = []
+    for name in ("FORW", "LEFT", "BACK", "RIGHT"):
+        column = [codes[leg_id] for codes in PHASE_TABLE[name]]
+        events += [p.STOP] + column * 2
+        expected += [p.STOP] + [strokes[leg_id] for strokes in cycle_strokes(name)] * 2
+    assert play(legs_s19, leg_id, events) == expected
