@@ -10,8 +10,9 @@
 ; the label `data` (see dogbot/brain/image.py, which generates them from
 ; dogbot/hardware/gaits.py and the program file). Layout (offsets D_*):
 ;   max_steps (word), dead_repeats (word), kind (0 strict, 1 loose),
-;   5 gait records (FORW BACK LEFT RIGHT STOP) of: phase count, then per phase
-;   the command word and its BUSY-fall timeout in ticks, then the program:
+;   5 gait records (FORW BACK LEFT RIGHT STOP) of GAIT_PHASES phases, each the
+;   command word and its BUSY-fall timeout in ticks (the legs' phase bits make
+;   the same word an air or a ground stroke), then the program:
 ;   strict: the 64-entry table, 2 bits per action, 4 readings a byte, LSB first;
 ;   loose: HC11 code compiled from the tree by dogbot/brain/compile.py, entered
 ;   with a JMP and returning the action in B (its deviate actions count their
@@ -31,6 +32,9 @@
 ; guarded waits and drives the LED; everywhere else the main line feeds the
 ; COP itself, so a hang there ends in a COP reset. The button is read at the
 ; start of every step: hold it until the LED goes out to end an episode.
+; Before a cycle whose behaviour differs from the last one's the brain strobes
+; one all-STOP phase (the STOP record's first), so that every leg's phase bit is
+; back at its start phase even if a strobe was lost (firmware/PROTOCOL.md).
 ; Numbers below must equal dogbot/hardware/protocol.py (tests/firmware/test_equates.py).
 
 ; ---- protocol constants (mirrored in dogbot/hardware/protocol.py) ----------
@@ -59,8 +63,9 @@
         .equ D_DEAD_REPEATS,    2
         .equ D_KIND,            4
         .equ D_GAITS,           5
-        .equ GAIT_RECORD,       7
-        .equ D_PROGRAM,         40
+        .equ GAIT_PHASES,       2
+        .equ GAIT_RECORD,       4
+        .equ D_PROGRAM,         25
         .equ TURNS,             0x40            ; visit counts of a loose program's deviate actions
         .equ TURNS_SIZE,        0x84            ; up to BUFFALO's jump table at $00C4
 
@@ -183,10 +188,21 @@ next_step:
         anda    #BRAIN_SENSOR_MASK
         staa    *reading
         bsr     think           ; B = action 0..4
-        cmpb    *prev
-        beq     2f
+        ldaa    *prev
         stab    *prev
-        ldx     #0
+        cba
+        beq     2f              ; the same behaviour again: the dead rule counts on
+        ; A change of behaviour: the legs to their start phases first, unless the
+        ; last cycle left them there (STOP, or none yet: $FF) or this one is STOP.
+        ldx     #REGS
+        cmpa    #ACTION_IDLE
+        bhs     1f
+        cmpb    #ACTION_IDLE
+        beq     1f
+        ldy     #data+D_GAITS+ACTION_IDLE*GAIT_RECORD
+        ldaa    #1              ; the STOP record's first phase: all-STOP
+        bsr     playing
+1:      ldx     #0
         stx     *run
 2:      ldx     *run
         inx
@@ -218,16 +234,18 @@ play:
         mul
         addd    #data+D_GAITS
         xgdy
-        ldaa    0,y
+        ldaa    #GAIT_PHASES
+playing:                        ; Y = a gait record, A = how many of its phases
         staa    *phases
 phase:
-        ldaa    1,y
+        bsr     cop             ; a tick between two waits finds no guard: feed it here
+        ldaa    0,y
         staa    PORTB,x         ; STRB pulses: the legs latch on its falling edge
         ldd     #FAULT_NO_BUSY*256+BRAIN_RISE_TICKS
         std     *guard
 3:      brclr   PORTA,x,#BRAIN_PIN_BUSY,3b     ; the legs start at their next frame
         ldaa    #FAULT_BUSY_STUCK
-        ldab    2,y
+        ldab    1,y
         std     *guard
 4:      brset   PORTA,x,#BRAIN_PIN_BUSY,4b
         clr     guard

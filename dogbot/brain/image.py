@@ -30,7 +30,6 @@ from dogbot.hardware.gaits import CYCLES, Phase
 from dogbot.hardware.robot_body import BUSY_MARGIN_S
 from dogbot.vocabulary import ACTIONS
 
-MAX_PHASES = (p.GAIT_RECORD - 1) // 2
 
 
 def firmware_paths(images_dir: Path | None = None) -> tuple[Path, Path]:
@@ -75,14 +74,14 @@ def gait_records() -> bytes:
     out = bytearray()
     for name in p.BRAIN_ACTIONS:
         phases = CYCLES[name]
-        if not 1 <= len(phases) <= MAX_PHASES:
-            raise ValueError(f"{name} has {len(phases)} phases; the brain plays 1..{MAX_PHASES}")
-        record = bytearray([len(phases)])
+        if len(phases) != p.GAIT_PHASES:
+            raise ValueError(f"{name} has {len(phases)} phases; the brain plays {p.GAIT_PHASES}")
+        record = bytearray()
         for phase in phases:
             ticks = fall_ticks(phase)
             assert ticks <= 0xFF, "a phase timeout must fit one byte"
             record += bytes([phase.word, ticks])
-        out += record.ljust(p.GAIT_RECORD, b"\0")
+        out += record
     return bytes(out)
 
 

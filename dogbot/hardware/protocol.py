@@ -325,7 +325,8 @@ D_MAX_STEPS: Final = 0  # word
 D_DEAD_REPEATS: Final = 2  # word
 D_KIND: Final = 4  # 0 strict table, 1 compiled loose code
 D_GAITS: Final = 5  # one record per BRAIN_ACTIONS entry
-GAIT_RECORD: Final = 7  # phase count, then (word, fall timeout in ticks) for up to 3 phases
+GAIT_PHASES: Final = 2  # every behaviour's cycle (and IDLE's) has two phases
+GAIT_RECORD: Final = 2 * GAIT_PHASES  # (word, fall timeout in ticks) per phase
 D_PROGRAM: Final = D_GAITS + GAIT_RECORD * len(BRAIN_ACTIONS)
 TURNS: Final = 0x40
 """RAM of the loose program's deviate-action visit counts, one byte each ..."""

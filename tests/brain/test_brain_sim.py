@@ -14,7 +14,7 @@ from dogbot.hardware import protocol as p
 from dogbot.hardware.gaits import GAITS
 from dogbot.hardware.hc11board import PinConflict
 from dogbot.hardware.virtual_board import VirtualBoard
-from dogbot.vocabulary import ACTIONS
+from dogbot.vocabulary import ACTIONS, SENSORS
 
 from .conftest import random_programs
 
@@ -86,6 +86,33 @@ def test_each_behaviour_goes_out_as_its_gait_phases_each_after_busy_rose_and_fel
     for (before, _, _, _), (cycle, _, rose, fell) in zip(seen, seen[1:]):
         assert before < cycles_at(rose) < cycles_at(fell) <= cycle  # waited for BUSY to rise, then to fall
     assert body.end_reason == "button"  # the runner stopped it: the brain has no goal sensor
+
+
+def test_a_change_of_behaviour_is_preceded_by_one_all_stop_phase(experiment: Experiment) -> None:
+    """The resync: the legs' phase bits go back to their start phases before a new behaviour
+    (not before the same one again, nor after STOP, nor for STOP itself, which is all-STOP)."""
+    # SL touched: STOP (a sensor in an action position); else SR touched: LEFT; else FORW; SR+TS1: RIGHT
+    tokens = ["IF_NOT", "SL", "IF_NOT", "SR", "FORW", "IF_NOT", "TS1", "LEFT", "RIGHT", "TS2"]
+    image = build_image("loose", tokens, experiment.config.episode.limits())
+    body = BrainSimBody(image, experiment.make_body())
+    body.reset(0)
+    rig = body.rig
+    assert rig is not None
+    chooser = BrainChooser(body)
+    touched = {"": (), "SR": ("SR",), "SL": ("SL",), "RIGHT": ("SR", "TS1")}
+    plan = [("", "FORW"), ("", "FORW"), ("SR", "LEFT"), ("SR", "LEFT"), ("SL", "STOP"), ("", "FORW"),
+            ("SL", "STOP"), ("SR", "LEFT"), ("RIGHT", "RIGHT"), ("", "FORW")]
+    first = len(rig.strobes)
+    for reading, action in plan:
+        sensors = tuple(name in touched[reading] for name in SENSORS)
+        assert chooser(sensors) == action  # type: ignore[arg-type]
+        body.step(action)
+    words = [word for _, word in rig.strobes[first:]]
+    g, stop = GAITS, p.ALL_STOP
+    assert words == [*g["FORW"], *g["FORW"], stop, *g["LEFT"], *g["LEFT"], stop, stop, *g["FORW"], stop, stop,
+                     *g["LEFT"], stop, *g["RIGHT"], stop, *g["FORW"]]
+    assert rig.legs.cycles == [action for _, action in plan]  # the legs walked what the brain chose
+    assert rig.legs.phases == p.START_PHASES
 
 
 class DeadLegs(VirtualBoard):

@@ -11,7 +11,7 @@ import serial
 from click.testing import CliRunner
 from deap import gp
 
-from dogbot.brain.image import Firmware, build_image, fall_ticks, image_for_tree
+from dogbot.brain.image import Firmware, build_image, image_for_tree
 from dogbot.cli import main
 from dogbot.episode.runner import EpisodeLimits
 from dogbot.errors import ConfigError
@@ -19,8 +19,9 @@ from dogbot.flash import images
 from dogbot.gp.generate import gen_full
 from dogbot.gp.primitives import make_pset
 from dogbot.hardware import protocol as p
-from dogbot.hardware.gaits import GAITS
+from dogbot.hardware.gaits import GAITS, RESYNC
 from dogbot.hardware.robot_body import BUSY_MARGIN_S
+from dogbot.legtables import cycle_strokes
 from tests.flash.fakeboard import BootBoard
 from tests.flash.protocol_fakehc11 import BOARDS
 from tests.replay.programs import evolve_best
@@ -39,12 +40,13 @@ def test_the_data_holds_the_limits_and_the_gait_tables(firmware: Firmware) -> No
     assert data[p.D_KIND] == 0
     for index, name in enumerate(p.BRAIN_ACTIONS):
         record = data[p.D_GAITS + index * p.GAIT_RECORD :][: p.GAIT_RECORD]
-        words = GAITS[name]
-        assert record[0] == len(words) and tuple(record[1 : 1 + 2 * len(words) : 2]) == words
-        for word, ticks in zip(words, record[2 : 2 + 2 * len(words) : 2]):
-            assert (ticks - 1) * p.BRAIN_TICK_S >= (max(
-                p.primitive_frames(c) for c in p.decode_word(word).values()) * p.FRAME_S + BUSY_MARGIN_S) - 1e-9
-            assert ticks == fall_ticks(word)
+        assert tuple(record[::2]) == GAITS[name]  # every behaviour (STOP too) has GAIT_PHASES phases
+        for ticks, strokes in zip(record[1::2], cycle_strokes(name)):
+            longest = max(sum(k[0] for k in p.KEYFRAMES[stroke]) for stroke in strokes) * p.FRAME_S
+            assert (ticks - 1) * p.BRAIN_TICK_S >= longest + BUSY_MARGIN_S - 1e-9
+            assert (ticks - 2) * p.BRAIN_TICK_S < longest + BUSY_MARGIN_S
+    # the resync the brain strobes before a change of behaviour: STOP's first phase
+    assert data[p.D_GAITS + p.ACTION_IDLE * p.GAIT_RECORD] == RESYNC.word == p.ALL_STOP
     # the table: reading 63 (everything touched) is BACK, every other reading LEFT, 2 bits each
     assert data[p.D_PROGRAM : p.D_PROGRAM + 15] == bytes([0xAA]) * 15 and data[p.D_PROGRAM + 15] == 0x6A
     assert image.used == firmware.size + p.D_PROGRAM + 16 <= p.EEPROM_SIZE
@@ -85,7 +87,7 @@ def test_flash_brain_builds_flashes_and_verifies(best_json: Path, tmp_path: Path
     assert runner.invoke(main, ["flash-brain", str(best_json)]).exit_code == 2  # no --port: a usage error
     built = runner.invoke(main, ["flash-brain", str(best_json), "--build-only", "--out", str(tmp_path)])
     assert built.exit_code == 0, built.output
-    assert re.search(r"brain image: \d+ of 512 EEPROM bytes \(firmware \d+, gaits and limits 40, strict program 16\)",
+    assert re.search(rf"brain image: \d+ of 512 EEPROM bytes \(firmware \d+, gaits and limits {p.D_PROGRAM}, strict program 16\)",
                      built.output)
     s19 = (tmp_path / "brain.s19").read_text()
     assert_s1_records(s19)
