@@ -46,7 +46,7 @@ def clamp(position: int, joint: int) -> int:
 
 
 def primitive(start: tuple[int, ...], keyframes: tuple[tuple[int, ...], ...]) -> list[tuple[int, ...]]:
-    """Positions of each frame of a primitive, per the spec in protocol.KEYFRAMES."""
+    """Positions of each frame of a stroke from ``start``, per the spec in legtables.KEYFRAMES."""
     poses = []
     current = tuple(start)
     for frames_, *targets in keyframes:

@@ -7,15 +7,20 @@ import pytest
 from dogbot.config import RobotConfig
 from dogbot.hardware import protocol
 from dogbot.hardware.gaits import (
+    CYCLES,
     GAITS,
+    RESYNC,
     PHASE_TABLE,
     behaviour_starting_with,
     cycle_seconds,
-    phase_seconds,
+    needs_resync,
 )
-from dogbot.vocabulary import ACTIONS
+from dogbot.vocabulary import ACTIONS, IDLE
 
 F, B, S = protocol.FORWARD_SWING, protocol.BACKWARD_SWING, protocol.STOP
+AF, GF, AB, GB = protocol.AIR_FORWARD, protocol.GROUND_FORWARD, protocol.AIR_BACK, protocol.GROUND_BACK
+AIR_STROKES, GROUND_STROKES = {AF, AB}, {GF, GB}
+DIAGONALS = ({"LF", "RH"}, {"RF", "LH"})
 
 
 def test_words_carry_each_legs_code_in_its_bits() -> None:
@@ -26,41 +31,77 @@ def test_words_carry_each_legs_code_in_its_bits() -> None:
             assert tuple(protocol.decode_word(word)[leg] for leg in protocol.LEGS) == codes
 
 
-def test_no_behaviour_holds_still_or_sends_an_invalid_code_before_its_last_phase() -> None:
-    # (That every cycle ends planted is checked when gaits.py is imported.)
+def test_what_each_leg_runs_follows_from_its_phase_bit() -> None:
+    # By hand, from LF and RH starting in the air: a swing is an air stroke in the air
+    # phase and a ground stroke in the ground phase, and toggles the phase.
+    assert [p.strokes for p in CYCLES["FORW"]] == [(AF, GB, GB, AF), (GB, AF, AF, GB)]
+    assert [p.strokes for p in CYCLES["BACK"]] == [(AB, GF, GF, AB), (GF, AB, AB, GF)]
+    assert [p.strokes for p in CYCLES["LEFT"]] == [(AB, GB, GF, AF), (GF, AF, AB, GB)]
+    assert [p.strokes for p in CYCLES["RIGHT"]] == [(AF, GF, GB, AB), (GB, AB, AF, GF)]
+    assert [p.strokes for p in CYCLES[IDLE]] == [(S,) * 4, (S,) * 4] == [RESYNC.strokes] * 2
+
+
+def _ground(name: str) -> dict[str, set[int]]:
+    """The ground strokes each leg makes in a cycle of ``name``."""
+    found: dict[str, set[int]] = {leg: set() for leg in protocol.LEGS}
+    for phase in CYCLES[name]:
+        for leg, stroke in zip(protocol.LEGS, phase.strokes):
+            if stroke in GROUND_STROKES:
+                found[leg].add(stroke)
+    return found
+
+
+def test_every_walking_phase_swings_one_diagonal_pair_and_stands_on_the_other() -> None:
     for name in ACTIONS:
-        assert all(word != protocol.ALL_STOP for word in GAITS[name][:-1])
+        for phase in CYCLES[name]:
+            air = {leg for leg, stroke in zip(protocol.LEGS, phase.strokes) if stroke in AIR_STROKES}
+            ground = {leg for leg, stroke in zip(protocol.LEGS, phase.strokes) if stroke in GROUND_STROKES}
+            assert air in DIAGONALS and ground == set(protocol.LEGS) - air, (name, phase)
+        assert all(len(strokes) == 1 for strokes in _ground(name).values())  # each leg stands once a cycle
+
+
+def test_the_stance_legs_push_the_way_the_behaviour_is_named() -> None:
+    assert set().union(*_ground("FORW").values()) == {GB}  # feet pushed back: the body goes forward
+    assert set().union(*_ground("BACK").values()) == {GF}  # the paper's tables had no such stroke
+    left, right = _ground("LEFT"), _ground("RIGHT")
+    for leg in protocol.LEGS:
+        right_side = leg.startswith("R")
+        assert left[leg] == ({GB} if right_side else {GF})  # right side forward, left side back: CCW
+        assert right[leg] == ({GF} if right_side else {GB})
+
+
+def test_no_behaviour_holds_still_or_sends_an_invalid_code() -> None:
+    for name in ACTIONS:
+        assert all(word != protocol.ALL_STOP for word in GAITS[name])
         assert protocol.INVALID not in {c for codes in PHASE_TABLE[name] for c in codes}
 
 
-def test_first_words_identify_the_behaviour() -> None:
-    for name, words in GAITS.items():
-        assert behaviour_starting_with(words[0]) == name
-    assert behaviour_starting_with(0xFF) is None
+def test_first_strokes_identify_the_behaviour() -> None:
+    for name, phases in CYCLES.items():
+        assert behaviour_starting_with(phases[0].strokes) == name
+    assert behaviour_starting_with((AF, AF, AF, AF)) is None
+    # The words alone do not: FORW's second word is BACK's first.
+    assert GAITS["FORW"][1] == GAITS["BACK"][0]
 
 
-def test_back_is_forw_reversed() -> None:
-    assert GAITS["BACK"][:-1] == GAITS["FORW"][-2::-1]
-
-
-@pytest.mark.parametrize("name", ["LEFT", "RIGHT"])
-def test_turns_put_the_two_sides_in_opposition(name: str) -> None:
-    swap = {F: B, B: F}
-    for lf, rf, lh, rh in PHASE_TABLE[name][:-1]:
-        assert lf == lh and rf == rh  # each side moves together
-        assert rf == swap[lf]  # the sides do opposite swings
-    assert PHASE_TABLE["LEFT"][:-1] == PHASE_TABLE["RIGHT"][-2::-1]
-
-
-def test_forw_is_a_trot_of_diagonal_pairs() -> None:
-    for lf, rf, lh, rh in PHASE_TABLE["FORW"][:-1]:
-        assert lf == rh and rf == lh and lf != rf
+def test_a_resync_precedes_only_a_change_between_walking_behaviours() -> None:
+    assert RESYNC.word == protocol.ALL_STOP
+    for behaviour in (*ACTIONS, IDLE):
+        assert not needs_resync(None, behaviour)  # after a reset the bits are at their start phase
+        assert not needs_resync(IDLE, behaviour)  # as after an IDLE cycle
+        assert not needs_resync(behaviour, behaviour)
+        assert not needs_resync(behaviour, IDLE)  # IDLE stops every leg itself
+    for before in ACTIONS:
+        for after in ACTIONS:
+            assert needs_resync(before, after) == (before != after)
 
 
 def test_timing_matches_the_keyframes_and_the_simulated_cycle() -> None:
-    frames = {code: sum(k[0] for k in protocol.KEYFRAMES[code]) for code in (S, F, B)}
-    assert phase_seconds(GAITS["FORW"][0]) == pytest.approx(max(frames[F], frames[B]) * protocol.FRAME_S)
-    assert phase_seconds(protocol.ALL_STOP) == pytest.approx(frames[S] * protocol.FRAME_S)
+    frames = {stroke: sum(k[0] for k in protocol.KEYFRAMES[stroke]) for stroke in protocol.KEYFRAMES}
+    for phases in CYCLES.values():
+        for phase in phases:
+            assert phase.seconds == pytest.approx(max(frames[s] for s in phase.strokes) * protocol.FRAME_S)
+    assert RESYNC.seconds == pytest.approx(frames[S] * protocol.FRAME_S)
     # One robot cycle lasts about as long as one simulated cycle (within 10 %).
     simulated = RobotConfig().cycle_seconds
     for name in ACTIONS:

@@ -11,9 +11,9 @@ import pytest
 
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
-from dogbot.hardware.gaits import GAITS, phase_seconds
+from dogbot.hardware.gaits import CYCLES, GAITS, RESYNC, needs_resync
 from dogbot.hardware.link import Link
-from dogbot.hardware.protocol import ALL_STOP, FRAME_S, WATCHDOG_S, busy, control_byte
+from dogbot.hardware.protocol import ALL_STOP, FRAME_S, START_PHASES, WATCHDOG_S, busy, control_byte
 from dogbot.hardware.robot_body import HardwareBody
 from dogbot.hardware.virtual_board import VirtualBoard
 from dogbot.programfile import load_program
@@ -36,10 +36,15 @@ def test_port_sim_follows_the_simulator_exactly(best_json: Path, entry: int) -> 
         robot = experiment.run(controller, trial_seed, body=HardwareBody(Link(board, board.clock, "sim"), board), referee=board)
         assert robot.trajectory == plain.trajectory  # actions, sensors read through the banks, poses
         assert experiment.fitness(robot) == experiment.fitness(plain)
-        # After the reset's settling STOP, every program step was one whole gait cycle on the wire.
-        assert board.cycles[1 : 1 + robot.time] == [step.action for step in robot.trajectory]
-        words = [w for step in robot.trajectory for w in GAITS[step.action]]
-        assert board.latched[1 : 1 + len(words)] == words
+        # Every program step was one whole gait cycle on the wire (the reset's settling
+        # all-STOP and the resyncs before a change of behaviour are none).
+        actions = [step.action for step in robot.trajectory]
+        assert board.cycles[: robot.time] == actions
+        words, previous = [RESYNC.word], None
+        for action in actions:
+            words += [RESYNC.word] * needs_resync(previous, action) + list(GAITS[action])
+            previous = action
+        assert board.latched[: len(words)] == words
 
 
 def test_replay_port_sim_matches_plain_replay(best_json: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -84,22 +89,25 @@ def test_busy_rises_at_the_next_frame_and_lasts_the_phase(board: VirtualBoard) -
     assert not busy(board.read_status())  # the legs start at the frame boundary
     board.clock.sleep(0.002)
     assert busy(board.read_status())
-    board.clock.sleep(phase_seconds(GAITS["FORW"][0]) - 0.002)
+    board.clock.sleep(CYCLES["FORW"][0].seconds - 0.002)
     assert busy(board.read_status())
     board.clock.sleep(0.002)
     assert not busy(board.read_status())
 
 
+def _run(board: VirtualBoard, word: int) -> None:
+    """Strobe ``word`` and let it run out (the legs start at the next frame)."""
+    _strobe(board, word)
+    board.clock.sleep(FRAME_S + max(phase.seconds for phases in CYCLES.values() for phase in phases))
+    board.read_status()
+
+
 def test_robot_moves_only_when_a_whole_cycle_completes(board: VirtualBoard) -> None:
     start = board.pose()
-    for word in GAITS["FORW"][:-1]:
-        _strobe(board, word)
-        board.clock.sleep(FRAME_S + phase_seconds(word))  # start at the next frame, then run
+    _run(board, GAITS["FORW"][0])
     assert board.pose() == start and board.cycles == []
-    _strobe(board, ALL_STOP)  # the planting phase ends the cycle
-    board.clock.sleep(FRAME_S + phase_seconds(ALL_STOP))
-    board.read_status()
-    assert board.cycles == ["FORW"]
+    _run(board, GAITS["FORW"][1])  # the second phase ends the cycle: no planting phase
+    assert board.cycles == ["FORW"] and board.phases == START_PHASES
     x, y, _ = board.pose()
     assert math.hypot(x - start[0], y - start[1]) > 5  # about one 12 cm step
 
@@ -111,17 +119,58 @@ def test_an_interrupted_cycle_does_not_move_the_robot(board: VirtualBoard) -> No
     _strobe(board, ALL_STOP)  # Ctrl-C: halt mid-phase
     board.clock.sleep(1.0)
     board.read_status()
-    assert board.cycles == ["STOP"]  # the halt reads as a hold-still cycle, LEFT never happened
-    assert board.pose() == start
+    assert board.cycles == []  # a lone all-STOP is no cycle (IDLE is two), LEFT never happened
+    assert board.pose() == start and board.phases == START_PHASES
 
 
 def test_watchdog_stops_a_cycle_left_hanging(board: VirtualBoard) -> None:
     _strobe(board, GAITS["RIGHT"][0])
     board.clock.sleep(WATCHDOG_S + 0.01)
     board.read_status()
-    assert board.watchdog_trips == 1
+    assert board.watchdog_trips == 1 and board.phases == START_PHASES
     _strobe(board, GAITS["RIGHT"][1])  # the rest of the cycle no longer counts
     _strobe(board, ALL_STOP)
     board.clock.sleep(1.0)
     board.read_status()
     assert "RIGHT" not in board.cycles
+
+
+def test_the_legs_walk_what_their_phase_bits_make_of_the_words(board: VirtualBoard) -> None:
+    """The phase bit's hazard: a leg reset behind the host's back runs the other phase's stroke.
+    Here the watchdog resets all four mid-cycle, and FORW's words then walk BACK."""
+    _run(board, GAITS["FORW"][0])
+    board.clock.sleep(WATCHDOG_S)
+    board.read_status()
+    assert board.watchdog_trips == 1 and board.phases == START_PHASES
+    _run(board, GAITS["FORW"][1])
+    _run(board, GAITS["FORW"][0])
+    assert board.cycles == ["BACK"]  # FORW's words, one phase out of step, are BACK's
+    assert board.strokes[-2:] == [p.strokes for p in CYCLES["BACK"]]
+    _run(board, RESYNC.word)  # the host's resync puts every leg back at its start phase
+    _run(board, GAITS["FORW"][0])
+    _run(board, GAITS["FORW"][1])
+    assert board.cycles == ["BACK", "FORW"]
+
+
+def test_a_lone_all_stop_is_the_resync_and_two_are_an_idle_cycle(board: VirtualBoard) -> None:
+    _run(board, ALL_STOP)
+    assert board.cycles == []
+    _run(board, ALL_STOP)
+    assert board.cycles == ["STOP"]
+    _run(board, ALL_STOP)
+    _run(board, GAITS["LEFT"][0])
+    _run(board, GAITS["LEFT"][1])
+    assert board.cycles == ["STOP", "LEFT"]
+
+
+def test_the_body_resyncs_before_a_change_of_behaviour_and_stops_on_halt(board: VirtualBoard) -> None:
+    body = HardwareBody(Link(board, board.clock, "sim"), board)
+    body.reset(0)
+    plan = ["FORW", "FORW", "LEFT", "STOP", "LEFT", "RIGHT", "BACK", "BACK"]
+    for action in plan:
+        body.step(action)
+    body.halt()
+    g, stop = GAITS, ALL_STOP
+    assert board.latched == [stop, *g["FORW"], *g["FORW"], stop, *g["LEFT"], stop, stop, *g["LEFT"],
+                             stop, *g["RIGHT"], stop, *g["BACK"], *g["BACK"], stop]
+    assert board.cycles == plan and body.previous is None
