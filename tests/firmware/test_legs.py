@@ -27,6 +27,11 @@ def first_stroke(leg_id: int, code: int) -> int:
     return p.stroke_of(code, p.START_PHASE[p.LEGS[leg_id]])
 
 
+def outlast(leg_id: int, code: int) -> float:
+    """Seconds that see that stroke through and a few frames more (whatever the keyframe numbers)."""
+    return (p.stroke_frames(first_stroke(leg_id, code)) + 5) * p.FRAME_S
+
+
 def strobed(s19: bytes, leg_id: int, code: int, *, phase: float = 0.5, after: float = 0.6) -> tuple[Board, int]:
     """Boot a board, let it idle 5 frames, strobe ``code`` at ``phase`` of a frame, run on."""
     board = leg_board(s19, leg_id)
@@ -51,7 +56,7 @@ def test_idle_board_holds_stand_pose_with_20ms_frames(legs_s19: bytes) -> None:
 @pytest.mark.parametrize("leg_id", LEG_IDS)
 @pytest.mark.parametrize("code", [p.FORWARD_SWING, p.BACKWARD_SWING, p.STOP])
 def test_a_stroke_follows_its_keyframes_and_pb0_runs_exactly_with_it(legs_s19: bytes, leg_id: int, code: int) -> None:
-    board, when = strobed(legs_s19, leg_id, code, after=0.8)
+    board, when = strobed(legs_s19, leg_id, code, after=outlast(leg_id, code))
     seen = frames(board)
     first = first_after(seen, when)
     assert seen[first].start - when < FRAME  # starts on the very next frame
@@ -97,11 +102,11 @@ def test_right_leg_mirrors_every_joint(legs_s19: bytes, left_id: int, right_id: 
 
 
 def test_invalid_code_acts_as_stop(legs_s19: bytes) -> None:
-    board, _ = strobed(legs_s19, 0, p.FORWARD_SWING, after=0.5)
+    board, _ = strobed(legs_s19, 0, p.FORWARD_SWING, after=outlast(0, p.FORWARD_SWING))
     swung = primitive(p.STAND, p.KEYFRAMES[first_stroke(0, p.FORWARD_SWING)])[-1]
     when = board.cycles
     board.strobe(p.INVALID)
-    board.run_for(0.4)
+    board.run_for(outlast(0, p.STOP))
     seen = frames(board)
     first = first_after(seen, when)
     expected = primitive(swung, p.KEYFRAMES[p.STOP])
@@ -125,7 +130,7 @@ def test_watchdog_stops_a_walking_leg_after_one_second(legs_s19: bytes) -> None:
 
 
 def test_strobes_keep_the_watchdog_quiet(legs_s19: bytes) -> None:
-    board, _ = strobed(legs_s19, 0, p.FORWARD_SWING, after=0.7)
+    board, _ = strobed(legs_s19, 0, p.FORWARD_SWING, after=outlast(0, p.FORWARD_SWING))
     board.strobe(p.BACKWARD_SWING)
     board.run_for(0.7)
     seen = frames(board)
@@ -152,7 +157,7 @@ def test_joint_limits_hold_whatever_the_tables_say(legs_s19: bytes, legs_symbols
     board.run_until(5 * FRAME)
     when = board.cycles
     board.strobe(p.FORWARD_SWING)
-    board.run_for(0.8)
+    board.run_for(outlast(leg_id, p.FORWARD_SWING))
     first_frames = p.KEYFRAMES[stroke][0][0]
     table = ((first_frames, *wild),) + p.KEYFRAMES[stroke][1:]
     expected = primitive(p.STAND, table)

@@ -93,6 +93,6 @@ def test_the_diagonal_lf_rh_starts_in_the_air() -> None:
 
 
 def test_stroke_lengths_air_faster_than_ground() -> None:
-    assert p.stroke_frames(p.STOP) == 10
+    assert p.KEYFRAMES[p.STOP][-1][1:] == p.STAND  # STOP ends in the stand pose
     for air, ground in ((p.AIR_FORWARD, p.GROUND_BACK), (p.AIR_BACK, p.GROUND_FORWARD)):
         assert p.stroke_frames(air) < p.stroke_frames(ground)  # a faster swing: shorter two-leg support
