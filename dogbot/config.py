@@ -27,6 +27,7 @@ from dogbot.limits import (
     MAX_WORKERS,
 )
 from dogbot.sim.gait import PAPER_GAIT, GaitModel, Motion
+from dogbot.twin.settings import TwinSettings
 from dogbot.validation import Schema, config_error_from, read_yaml
 
 
@@ -238,6 +239,7 @@ class ExperimentConfig(Schema):
     init: InitConfig = InitConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
     selection: SelectionConfig = SelectionConfig()
+    twin: TwinSettings = TwinSettings()  # the MuJoCo twin's body (docs/twin.md)
 
     @field_validator("name")
     @classmethod

@@ -1,0 +1,69 @@
+"""Hobby servos: pulse positions to horn angles, a setpoint that slews at the servo's speed.
+
+A servo turns its horn ``deg_per_unit`` per position unit about the pulse of
+the stand pose; its own calibration error (an offset, drawn per episode) and
+the robot's trims add to that. Right legs get mirrored pulses from the
+firmware (250 - p) and carry mirror-mounted servos, so for them a larger
+pulse turns the joint the other way: the two mirrorings cancel and both
+sides move alike in the keyframes' sense.
+
+The servo's internal setpoint moves towards the commanded angle no faster
+than ``speed_rad_s`` (a hobby servo slews at its rated speed, e.g. 0.20 s per
+60 deg); the MuJoCo position actuator pulls the joint to that setpoint with
+its proportional gain, limited to the stall torque (``forcerange``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from dogbot.legtables import LEGS, POSITION_MAX, STAND
+from dogbot.twin.settings import TwinSettings
+
+
+def sense() -> np.ndarray:
+    """+1 on a left leg, -1 on a right one, shape (4, 1)."""
+    return np.array([[-1.0] if LEGS.index(leg) % 2 else [1.0] for leg in LEGS])
+
+
+def stand_pulses() -> np.ndarray:
+    """The stand pose as pulses, shape (4, 3)."""
+    stand = np.array(STAND, dtype=float)
+    return np.array([POSITION_MAX - stand if LEGS.index(leg) % 2 else stand for leg in LEGS])
+
+
+class Servos:
+    """The twelve servos: commanded angles from pulses, and the slewing setpoints."""
+
+    def __init__(self, settings: TwinSettings, offsets: np.ndarray) -> None:
+        """``offsets``: each joint's calibration error, rad, shape (4, 3)."""
+        servo = settings.servo
+        gain = np.ones((len(LEGS), 3))
+        gain[:, 0] = [settings.trim.gain(leg) for leg in LEGS]
+        self._scale = sense() * gain * math.radians(servo.deg_per_unit)
+        self._zero = stand_pulses()
+        trims = np.radians([settings.trim.offsets(leg) for leg in LEGS])
+        self._offset = trims + offsets
+        self._slew = servo.speed_rad_s * settings.timestep
+        self.setpoint = self._offset.copy()
+        self.target = self._offset.copy()
+
+    def angles(self, pulses: np.ndarray) -> np.ndarray:
+        """Joint angles (rad, 0 = stand, keyframe sense) the servos seek for these pulses."""
+        return (pulses - self._zero) * self._scale + self._offset
+
+    def command(self, pulses: np.ndarray) -> None:
+        """A new frame's pulses (shape (4, 3))."""
+        self.target = self.angles(pulses)
+
+    def hold(self, angles: np.ndarray) -> None:
+        """Put the setpoints (and targets) at ``angles`` at once: the pose at power-up."""
+        self.setpoint = angles.copy()
+        self.target = angles.copy()
+
+    def slew(self) -> np.ndarray:
+        """Advance the setpoints by one physics step; returns them (rad, (4, 3))."""
+        self.setpoint += np.clip(self.target - self.setpoint, -self._slew, self._slew)
+        return self.setpoint

@@ -1,0 +1,184 @@
+"""The twin on its floor: leg boards, servos and physics, stepped as the host steps the robot.
+
+``Walker(model)`` owns one ``MjData``. ``reset(seed)`` stands the robot at the
+origin heading +x with this episode's noise (each joint's calibration
+offset, each foot's friction) drawn from ``np.random.default_rng(seed)``, and
+lets it settle. ``cycle(behaviour)`` plays one gait cycle exactly as the host
+arbitrator does: if the behaviour differs from the previous cycle's, first
+one all-STOP phase (the resynchronisation of the phase bits), then each phase
+of ``PHASE_TABLE[behaviour]``: the word is taken up at the next 20 ms frame,
+the boards run until BUSY falls, and the host, polling BUSY, strobes the next
+word during the following frame, so each phase lasts its longest stroke plus
+one frame. ``pose()`` reads the trunk: x, y (cm), heading (rad), and
+``tilt()`` its roll and pitch.
+
+Every frame is reported to ``on_frame`` (if given) with what the boards sent
+and which feet touched the floor: the gait measurements count dragging
+feet from it, the pictures draw from it.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from dogbot.legtables import LEGS, PHASE_TABLE, STOP
+from dogbot.twin.engine import mujoco
+from dogbot.twin.legboard import LegBoards, Tables
+from dogbot.twin.model import TwinModel
+from dogbot.twin.servo import Servos
+from dogbot.vocabulary import IDLE
+
+STEPS_PER_FRAME_S = 0.020  # legtables.FRAME_S, the boards' frame
+SETTLE_FRAMES = 15
+FALL_TILT_DEG = 45.0
+ALL_STOP = (STOP,) * len(LEGS)
+
+
+@dataclass(frozen=True)
+class FrameRecord:
+    """One 20 ms frame: the strokes running (None: idle), the pulses sent, the commanded
+    joint angles (rad), the feet on the floor (any physics step of the frame)."""
+
+    time: float
+    strokes: tuple[int | None, ...]
+    pulses: np.ndarray
+    commanded: np.ndarray
+    touching: np.ndarray
+
+
+def needs_resync(previous: str | None, behaviour: str) -> bool:
+    """The host's rule (``dogbot.hardware.gaits.needs_resync``, a layer above): an all-STOP
+    phase before a cycle of another behaviour than the previous cycle's; none after a
+    reset (None) or IDLE, none before IDLE (it is all-STOP itself)."""
+    return previous not in (None, IDLE, behaviour) and behaviour != IDLE
+
+
+class Walker:
+    def __init__(self, model: TwinModel, tables: Tables | None = None,
+                 on_frame: Callable[[FrameRecord], None] | None = None) -> None:
+        self.mj = mujoco()
+        self.twin = model
+        self.model = model.model
+        self.data = self.mj.MjData(self.model)
+        self.boards = LegBoards(tables)
+        self.on_frame = on_frame
+        self.settings = model.settings
+        self.steps_per_frame = max(1, round(STEPS_PER_FRAME_S / self.model.opt.timestep))
+        self._base_friction = self.model.geom_friction[model.feet].copy()
+        self._feet = set(int(g) for g in model.feet)
+        self._foot_index = {int(g): i for i, g in enumerate(model.feet)}
+        self._world = {model.floor, *model.walls}
+        self._trunk_geoms = {g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == model.trunk}
+        self.previous: str | None = None
+        self.time = 0.0
+        self.fell = False
+        self.reset(0)
+
+    # -- episode -----------------------------------------------------------
+    def reset(self, seed: int, x: float = 0.0, y: float = 0.0, heading: float = 0.0) -> None:
+        """A fresh robot at (x, y) cm facing ``heading``, with this seed's noise, settled on its feet."""
+        rng = np.random.default_rng(seed)
+        noise = self.settings.noise
+        offsets = rng.normal(0.0, math.radians(noise.servo_offset_deg), (len(LEGS), 3))
+        friction = self.settings.friction * np.clip(1.0 + noise.friction_sd * rng.standard_normal(len(LEGS)), 0.2, None)
+        self.model.geom_friction[self.twin.feet] = self._base_friction
+        self.model.geom_friction[self.twin.feet, 0] = friction
+        mj = self.mj
+        mj.mj_resetData(self.model, self.data)
+        self.boards.reset()
+        self.servos = Servos(self.settings, offsets)
+        start = self.servos.angles(self.boards.pulses())
+        self.servos.hold(start)
+        self.data.qpos[self.twin.qpos] = start
+        self.data.qpos[0:3] = (x / 100, y / 100, self.twin.stand_height + 0.002)
+        self.data.qpos[3:7] = (math.cos(heading / 2), 0, 0, math.sin(heading / 2))
+        self.data.ctrl[self.twin.actuators] = start
+        mj.mj_forward(self.model, self.data)
+        self.previous = None
+        self.time = 0.0
+        self.fell = False
+        for _ in range(SETTLE_FRAMES):
+            self._frame()
+        self.time = 0.0
+
+    # -- the host's side ---------------------------------------------------
+    def cycle(self, behaviour: str) -> None:
+        """One gait cycle of ``behaviour`` (or IDLE), with the resync STOP on a change."""
+        if needs_resync(self.previous, behaviour):
+            self.phase(ALL_STOP)
+        for codes in PHASE_TABLE[behaviour]:
+            self.phase(codes)
+        self.previous = behaviour
+
+    def phase(self, codes: tuple[int, ...]) -> None:
+        """Strobe one word's codes, run until BUSY falls, and the frame the host needs to strobe again."""
+        self.boards.take_up(codes)
+        while self._frame():
+            pass
+        self._frame()
+
+    # -- the boards' and the physics' side ---------------------------------
+    def _frame(self) -> bool:
+        """One 20 ms frame of the boards and of the physics; True if a board ran (BUSY)."""
+        strokes = self.boards.strokes()
+        busy = self.boards.frame()
+        pulses = self.boards.pulses()
+        self.servos.command(pulses)
+        touching = np.zeros(len(LEGS), dtype=bool)
+        mj, model, data = self.mj, self.model, self.data
+        actuators = self.twin.actuators
+        for _ in range(self.steps_per_frame):
+            data.ctrl[actuators] = self.servos.slew()
+            mj.mj_step(model, data)
+            touching |= self._feet_touching()
+        self.time += self.steps_per_frame * model.opt.timestep
+        if not self.fell and self._fallen():
+            self.fell = True
+        if self.on_frame is not None:
+            self.on_frame(FrameRecord(self.time, strokes if busy else (None,) * len(LEGS), pulses,
+                                      self.servos.target.copy(), touching))
+        return busy
+
+    def _feet_touching(self) -> np.ndarray:
+        touching = np.zeros(len(LEGS), dtype=bool)
+        data = self.data
+        for i in range(data.ncon):
+            g1, g2 = data.contact.geom1[i], data.contact.geom2[i]
+            if g1 in self._world and g2 in self._feet:
+                touching[self._foot_index[g2]] = True
+            elif g2 in self._world and g1 in self._feet:
+                touching[self._foot_index[g1]] = True
+        return touching
+
+    def _fallen(self) -> bool:
+        roll, pitch = self.tilt()
+        if max(abs(roll), abs(pitch)) > FALL_TILT_DEG:
+            return True
+        data = self.data
+        for i in range(data.ncon):
+            g1, g2 = data.contact.geom1[i], data.contact.geom2[i]
+            if (g1 == self.twin.floor and g2 in self._trunk_geoms) or (g2 == self.twin.floor and g1 in self._trunk_geoms):
+                return True
+        return False
+
+    # -- reading the body --------------------------------------------------
+    def pose(self) -> tuple[float, float, float]:
+        """Trunk x, y (cm) and heading (rad, counter-clockwise from +x)."""
+        w, x, y, z = self.data.qpos[3:7]
+        heading = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+        return float(self.data.qpos[0] * 100), float(self.data.qpos[1] * 100), heading
+
+    def tilt(self) -> tuple[float, float]:
+        """Roll and pitch of the trunk, degrees."""
+        w, x, y, z = self.data.qpos[3:7]
+        roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+        pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+        return math.degrees(roll), math.degrees(pitch)
+
+    def feet(self) -> np.ndarray:
+        """World positions of the four feet, cm, shape (4, 3)."""
+        return self.data.site_xpos[self.twin.foot_sites] * 100
