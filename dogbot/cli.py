@@ -266,3 +266,40 @@ def calibrate(observations, out, radians, port, behaviours, cycles) -> None:  # 
 
     calibrate_command(observations, out=out, radians=radians, port=port, behaviours=behaviours, cycles=cycles,
                       ask=lambda question: click.prompt(question, type=str), say=click.echo)
+
+
+@main.group()
+def twin() -> None:
+    """The robot's body in MuJoCo (the twin extra): gait tables and pictures."""
+
+
+@twin.command("gaits")
+@click.argument("config_file", metavar="[CONFIG]", required=False, type=click.Path(dir_okay=False))
+@click.option("--cycles", type=click.IntRange(min=2), default=100, show_default=True, help="Measured cycles per behaviour and seed.")
+@click.option("--seeds", type=click.IntRange(min=1), default=5, show_default=True, help="Noise seeds (servo offsets, foot friction).")
+@click.option("--behaviour", "behaviours", multiple=True, type=click.Choice(ACTIONS), help="Behaviours to measure (default: all four).")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. twin.servo.deg_per_unit=0.72.")
+@click.option("--out", "-o", type=click.Path(dir_okay=False), help="Write the robot.gait block here.")
+@click.option("--json", "json_out", type=click.Path(dir_okay=False), help="Write the table as JSON here.")
+@domain_errors
+def twin_gaits(config_file, cycles, seeds, behaviours, settings, out, json_out) -> None:  # type: ignore[no-untyped-def]
+    """Measure each behaviour in the twin: dx, dy, dyaw per cycle, tilt, falls, dragging feet."""
+    from dogbot.twinlab.gaits_command import gaits_command
+
+    gaits_command(config_file, cycles=cycles, seeds=seeds, settings=settings, behaviours=tuple(behaviours) or ACTIONS,
+                  out=out, json_out=json_out, echo=click.echo)
+
+
+@twin.command("show")
+@click.argument("config_file", metavar="[CONFIG]", required=False, type=click.Path(dir_okay=False))
+@click.option("--behaviour", type=click.Choice(ACTIONS), default="FORW", show_default=True)
+@click.option("--cycles", type=click.IntRange(min=1), default=4, show_default=True)
+@click.option("--out", "-o", type=click.Path(dir_okay=False), required=True, help="The picture: path and feet from above, leg angles over a cycle.")
+@click.option("--gif", type=click.Path(dir_okay=False), help="Also film the robot walking (MuJoCo's offscreen renderer).")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. twin.friction=0.5.")
+@domain_errors
+def twin_show(config_file, behaviour, cycles, out, gif, settings) -> None:  # type: ignore[no-untyped-def]
+    """Draw a few cycles of one behaviour in the twin (and film them with --gif)."""
+    from dogbot.twinlab.show_command import show_command
+
+    show_command(config_file, behaviour=behaviour, out=out, cycles=cycles, gif=gif, settings=settings, echo=click.echo)

@@ -301,7 +301,7 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None) -> Ex
     if isinstance(data, dict):
         data = dict(data)
         for dotted, value in (overrides or {}).items():
-            _set_dotted(data, dotted, value)
+            set_dotted(data, dotted, value)
     try:
         config = parse_config(data, path)
     except ConfigError as error:
@@ -334,7 +334,7 @@ def _blame_overrides(error: ConfigError, overrides: dict[str, Any]) -> ConfigErr
     return error
 
 
-def _set_dotted(data: dict[str, Any], dotted: str, value: Any) -> None:
+def set_dotted(data: dict[str, Any], dotted: str, value: Any) -> None:
     *parents, last = dotted.split(".")
     node = data
     for key in parents:
@@ -349,7 +349,7 @@ def with_overrides(config: ExperimentConfig, overrides: dict[str, Any], source: 
     """``config`` with dotted keys changed and validated again (``--set robot.gait.FORW.turn=-0.16``)."""
     data = config.to_dict()
     for dotted, value in overrides.items():
-        _set_dotted(data, dotted, value)
+        set_dotted(data, dotted, value)
     return parse_config(data, source)
 
 

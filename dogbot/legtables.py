@@ -116,15 +116,18 @@ START_PHASES: Final = tuple(START_PHASE[leg] for leg in LEGS)
 
 
 KEYFRAMES: Final = {
-    # Placeholders derived from the paper's two swings until the MuJoCo twin
-    # fixes the numbers: the air strokes are faster (12 frames) than the ground
-    # strokes (20 frames), which shortens two-leg support; the back strokes
-    # mirror the forward ones in the hip (h -> 250 - h).
+    # Tuned in the MuJoCo twin (docs/twin.md, `dogbot twin gaits`): an air stroke
+    # lifts the foot (shoulder up, knee folded in) while the hip comes to the
+    # middle, carries it to the end of the stride and drops it in one frame,
+    # 8 frames in all; a ground stroke sweeps the hip over the same 70-unit
+    # stride in 9 frames, so the landed pair has planted before the phase ends.
+    # Kept slow enough for a 0.20 s/60 deg servo at up to 0.72 deg per unit.
+    # The back strokes mirror the forward ones in the hip (h -> 250 - h).
     STOP: ((10, 125, 110, 125),),
-    AIR_FORWARD: ((4, 80, 160, 170), (4, 170, 160, 170), (4, 170, 110, 125)),
-    GROUND_FORWARD: ((20, 170, 110, 125),),
-    AIR_BACK: ((4, 170, 160, 170), (4, 80, 160, 170), (4, 80, 110, 125)),
-    GROUND_BACK: ((20, 80, 110, 125),),
+    AIR_FORWARD: ((3, 125, 160, 190), (4, 160, 160, 190), (1, 160, 110, 125)),
+    GROUND_FORWARD: ((9, 160, 110, 125),),
+    AIR_BACK: ((3, 125, 160, 190), (4, 90, 160, 190), (1, 90, 110, 125)),
+    GROUND_BACK: ((9, 90, 110, 125),),
 }
 """Per stroke id: keyframes (frames, hip, shoulder, knee) in a left leg's frame.
 A stroke interpolates linearly from wherever the joints are to each target;

@@ -145,9 +145,11 @@ def fit(observations: list[Observation], source: str | Path = "observations") ->
     return fits
 
 
-def robot_block(fits: list[BehaviourFit], source: str) -> str:
-    """The ``robot:`` YAML block, checked against the config schema before it is returned."""
-    lines = [f"# Gait calibrated by `dogbot calibrate {source}`; behaviours not listed keep their defaults.", "robot:", "  gait:"]
+def robot_block(fits: list[BehaviourFit], source: str, *, made_by: str = "dogbot calibrate") -> str:
+    """The ``robot:`` YAML block, checked against the config schema before it is returned.
+    ``made_by`` names the command in its header (``dogbot twin gaits`` fits the twin's cycles)."""
+    command = f"{made_by} {source}".strip()
+    lines = [f"# Gait calibrated by `{command}`; behaviours not listed keep their defaults.", "robot:", "  gait:"]
     for f in fits:
         lines += [
             f"    {f.behaviour}:  # {f.n} cycles",

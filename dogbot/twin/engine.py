@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from types import ModuleType
 
 from dogbot.errors import DogbotError
@@ -11,6 +12,9 @@ NEEDS_MUJOCO = "the MuJoCo twin needs the 'twin' extra: pip install 'dogbot[twin
 
 def mujoco() -> ModuleType:
     """The ``mujoco`` module, or a DogbotError saying which extra to install."""
+    # Offscreen rendering (the GIF of `dogbot twin show`) needs a headless GL; EGL
+    # works without a display. MuJoCo reads this once, at import; a user's choice wins.
+    os.environ.setdefault("MUJOCO_GL", "egl")
     try:
         import mujoco as module
     except ImportError as error:

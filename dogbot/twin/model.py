@@ -118,7 +118,8 @@ def _leg(parent: ET.Element, settings: TwinSettings, leg: str) -> None:
     ET.SubElement(tibia_body, "geom", name=f"{leg}_tibia", type="capsule", size=_vec(0.006), fromto=_vec(0, 0, 0, *foot),
                   mass=_vec(geometry.tibia_mass))
     ET.SubElement(tibia_body, "geom", name=f"{leg}_foot", type="sphere", size=_vec(geometry.foot_radius * CM), pos=_vec(*foot),
-                  mass="0.005", priority="1", friction=_vec(settings.friction, 0.005, 0.0001), condim="3")
+                  mass="0.005", priority="1", friction=_vec(settings.friction, 0.005, 0.0001), condim="3",
+                  solref="0.005 1")
     ET.SubElement(tibia_body, "site", name=f"{leg}_foot", pos=_vec(*foot), size="0.005")
 
 

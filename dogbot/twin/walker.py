@@ -41,7 +41,7 @@ ALL_STOP = (STOP,) * len(LEGS)
 @dataclass(frozen=True)
 class FrameRecord:
     """One 20 ms frame: the strokes running (None: idle), the pulses sent, the commanded
-    joint angles (rad), the feet on the floor (any physics step of the frame)."""
+    joint angles (rad), the feet on the floor at the frame's end."""
 
     time: float
     strokes: tuple[int | None, ...]
@@ -128,19 +128,17 @@ class Walker:
         busy = self.boards.frame()
         pulses = self.boards.pulses()
         self.servos.command(pulses)
-        touching = np.zeros(len(LEGS), dtype=bool)
         mj, model, data = self.mj, self.model, self.data
         actuators = self.twin.actuators
         for _ in range(self.steps_per_frame):
             data.ctrl[actuators] = self.servos.slew()
             mj.mj_step(model, data)
-            touching |= self._feet_touching()
         self.time += self.steps_per_frame * model.opt.timestep
         if not self.fell and self._fallen():
             self.fell = True
         if self.on_frame is not None:
             self.on_frame(FrameRecord(self.time, strokes if busy else (None,) * len(LEGS), pulses,
-                                      self.servos.target.copy(), touching))
+                                      self.servos.target.copy(), self._feet_touching()))
         return busy
 
     def _feet_touching(self) -> np.ndarray:
