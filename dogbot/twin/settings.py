@@ -101,19 +101,21 @@ class NoiseSettings(Schema):
     """Relative standard deviation of each foot's friction."""
 
 
-PAPER_HIP_GAIN: dict[str, float] = {"LF": 1.5, "RF": 0.95, "LH": 1.5, "RH": 0.95}
-PAPER_OFFSETS: dict[str, list[float]] = {"LF": [-10.0, 0.0, 0.0], "RF": [10.0, 0.0, 0.0], "LH": [10.0, 0.0, 0.0], "RH": [-10.0, 0.0, 0.0]}
+PAPER_FIT: dict[str, dict[str, object]] = {
+    "hip_gain": {"LF": 1.5, "RF": 0.95, "LH": 1.5, "RH": 0.95},
+    "offset_deg": {"LF": [-8.0, 0.0, 0.0], "RF": [8.0, 0.0, 0.0], "LH": [8.0, 0.0, 0.0], "RH": [-8.0, 0.0, 0.0]},
+}
+"""The ``twin.trim`` fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per
+cycle (docs/twin.md): a longer stride on the left (the drift to the right) and the front
+legs turned counter-clockwise, the hind legs clockwise. The shipped gait comes from it."""
 
 
 class TrimSettings(Schema):
-    """This robot's fixed differences from the nominal design (not noise). The defaults are
-    fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per cycle
-    (docs/twin.md): a longer stride on the left (the drift to the right) and the front
-    legs turned a little counter-clockwise, the hind legs clockwise. ``{}`` is the nominal robot."""
+    """A robot's fixed differences from the nominal design (not noise); none by default."""
 
-    hip_gain: dict[str, float] = PAPER_HIP_GAIN
+    hip_gain: dict[str, float] = {}
     """Per leg (LF, RF, LH, RH): the hip servo's degrees per unit, relative to ``servo.deg_per_unit``."""
-    offset_deg: dict[str, Annotated[list[float], Field(min_length=3, max_length=3)]] = PAPER_OFFSETS
+    offset_deg: dict[str, Annotated[list[float], Field(min_length=3, max_length=3)]] = {}
     """Per leg: hip, shoulder, knee zero offsets (deg, in the keyframes' sense: hip forward)."""
 
     @field_validator("hip_gain", "offset_deg")

@@ -1,0 +1,51 @@
+"""`dogbot twin gaits` and `dogbot twin show`, cut down: the files they write and their errors."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import yaml
+from click.testing import CliRunner
+
+from dogbot.cli import main
+from dogbot.config import RobotConfig
+from dogbot.twin.gaits import measure
+from dogbot.twin.settings import PAPER_FIT, TwinSettings
+
+KEYS = {"dx", "dy", "dyaw", "dx_sd", "dy_sd", "dyaw_sd", "max_roll_deg", "max_pitch_deg", "falls", "drag"}
+
+
+def test_gaits_writes_the_issue_json_and_a_usable_gait_block(tmp_path: Path) -> None:
+    out, table = tmp_path / "gait.yaml", tmp_path / "gait.json"
+    result = CliRunner().invoke(main, ["twin", "gaits", "--cycles", "2", "--seeds", "1", "--behaviour", "LEFT",
+                                       "--behaviour", "BACK", "--out", str(out), "--json", str(table)])
+    assert result.exit_code == 0, result.output
+    figures = json.loads(table.read_text())
+    assert list(figures) == ["LEFT", "BACK"] and all(set(f) == KEYS for f in figures.values())
+    gait = RobotConfig.model_validate(yaml.safe_load(out.read_text())["robot"]).gait
+    assert gait.LEFT.turn > 0.15 and gait.BACK.step < 0  # the twin's figures, not the defaults
+    assert gait.FORW.step == 12.0  # behaviours not measured keep their defaults
+    assert "LEFT" in result.output and "drag" in result.output
+
+
+def test_gaits_refuses_non_twin_keys_without_a_config() -> None:
+    result = CliRunner().invoke(main, ["twin", "gaits", "--set", "gp.population=3"])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines() == ["Error: --set: gp.population: without a CONFIG only twin.* keys can be set"]
+
+
+def test_show_draws_a_behaviour(tmp_path: Path) -> None:
+    out = tmp_path / "left.png"
+    result = CliRunner().invoke(main, ["twin", "show", "--behaviour", "LEFT", "--cycles", "2", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert out.read_bytes().startswith(b"\x89PNG")
+    assert "turned +" in result.output
+
+
+def test_the_paper_fit_walks_the_papers_forw() -> None:
+    """PAPER_FIT's trims make the twin walk about 12 cm and drift right, as the paper measured."""
+    fitted = TwinSettings.model_validate({"trim": PAPER_FIT})
+    forw = measure(fitted, behaviours=("FORW",), cycles=10, seeds=2)["FORW"].summary()
+    assert 10.2 <= forw["dx"] <= 13.8  # 12 cm +- 15 %
+    assert forw["dyaw"] < -0.06

@@ -1,0 +1,71 @@
+"""The twin walks: each behaviour's sign and stability, determinism for a seed, the missing extra."""
+
+from __future__ import annotations
+
+import sys
+
+import pytest
+
+from dogbot.errors import DogbotError
+from dogbot.twin.gaits import measure
+from dogbot.twin.model import build_model
+from dogbot.twin.settings import TwinSettings
+from dogbot.twin.walker import Walker
+
+DEFAULT = TwinSettings()
+PERTURBED = TwinSettings.model_validate({"servo": {"deg_per_unit": 0.36}, "friction": 0.5})
+
+
+@pytest.mark.parametrize("settings", [DEFAULT, PERTURBED], ids=["default", "dpu0.36-friction0.5"])
+def test_each_behaviour_does_what_it_is_named_for(settings: TwinSettings) -> None:
+    """The issue's targets, on a cut-down run (5 cycles, 2 seeds): FORW forward, BACK
+    backward, LEFT and RIGHT turning in place, upright, feet clear of the floor."""
+    gaits = {name: gait.summary() for name, gait in measure(settings, cycles=5, seeds=2).items()}
+    assert gaits["FORW"]["dx"] >= 5.0
+    assert gaits["BACK"]["dx"] <= -3.0
+    assert gaits["LEFT"]["dyaw"] >= 0.15
+    assert gaits["RIGHT"]["dyaw"] <= -0.15
+    for name in ("LEFT", "RIGHT"):
+        assert abs(gaits[name]["dx"]) <= 3.0, name
+    for name, g in gaits.items():
+        assert g["falls"] == 0, name
+        assert max(g["max_roll_deg"], g["max_pitch_deg"]) <= 20.0, name
+        assert g["drag"] <= (0.05 if settings is DEFAULT else 0.12), name
+
+
+def _walk(seed: int) -> list[tuple[float, float, float]]:
+    walker = Walker(build_model(DEFAULT))
+    walker.reset(seed)
+    poses = []
+    for behaviour in ("FORW", "LEFT", "BACK"):
+        walker.cycle(behaviour)
+        poses.append(walker.pose())
+    return poses
+
+
+def test_an_episode_is_reproducible_for_a_seed() -> None:
+    assert _walk(3) == _walk(3)
+    assert _walk(3) != _walk(4)  # the seed draws the servo offsets and foot friction
+
+
+def test_a_behaviour_change_strobes_one_resync_stop() -> None:
+    walker = Walker(build_model(DEFAULT))
+    phases: list[tuple[int, ...]] = []
+    play = walker.phase
+    walker.phase = lambda codes: (phases.append(codes), play(codes))  # type: ignore[method-assign]
+    walker.reset(1)
+    walker.cycle("FORW")
+    walker.cycle("FORW")
+    walker.cycle("LEFT")
+    from dogbot.legtables import PHASE_TABLE
+
+    stop = (0, 0, 0, 0)
+    assert phases == [*PHASE_TABLE["FORW"], *PHASE_TABLE["FORW"], stop, *PHASE_TABLE["LEFT"]]
+
+
+def test_without_mujoco_one_line_names_the_extra(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "mujoco", None)  # import mujoco now raises ImportError
+    with pytest.raises(DogbotError) as caught:
+        build_model(DEFAULT)
+    assert "'twin' extra" in str(caught.value) and "dogbot[twin]" in str(caught.value)
+    assert "\n" not in str(caught.value)
