@@ -124,9 +124,9 @@ KEYFRAMES: Final = {
     # Kept slow enough for a 0.20 s/60 deg servo at up to 0.72 deg per unit.
     # The back strokes mirror the forward ones in the hip (h -> 250 - h).
     STOP: ((10, 125, 110, 125),),
-    AIR_FORWARD: ((3, 125, 160, 190), (4, 160, 160, 190), (1, 160, 110, 125)),
+    AIR_FORWARD: ((3, 125, 155, 185), (4, 160, 155, 185), (1, 160, 110, 125)),
     GROUND_FORWARD: ((9, 160, 110, 125),),
-    AIR_BACK: ((3, 125, 160, 190), (4, 90, 160, 190), (1, 90, 110, 125)),
+    AIR_BACK: ((3, 125, 155, 185), (4, 90, 155, 185), (1, 90, 110, 125)),
     GROUND_BACK: ((9, 90, 110, 125),),
 }
 """Per stroke id: keyframes (frames, hip, shoulder, knee) in a left leg's frame.

@@ -102,8 +102,8 @@ class NoiseSettings(Schema):
 
 
 PAPER_FIT: dict[str, dict[str, object]] = {
-    "hip_gain": {"LF": 1.5, "RF": 0.95, "LH": 1.5, "RH": 0.95},
-    "offset_deg": {"LF": [-8.0, 0.0, 0.0], "RF": [8.0, 0.0, 0.0], "LH": [8.0, 0.0, 0.0], "RH": [-8.0, 0.0, 0.0]},
+    "hip_gain": {"LF": 1.33, "RF": 0.95, "LH": 1.33, "RH": 0.95},
+    "offset_deg": {"LF": [-5.0, 0.0, 0.0], "RF": [5.0, 0.0, 0.0], "LH": [5.0, 0.0, 0.0], "RH": [-5.0, 0.0, 0.0]},
 }
 """The ``twin.trim`` fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per
 cycle (docs/twin.md): a longer stride on the left (the drift to the right) and the front
