@@ -116,18 +116,21 @@ START_PHASES: Final = tuple(START_PHASE[leg] for leg in LEGS)
 
 
 KEYFRAMES: Final = {
-    # Tuned in the MuJoCo twin (docs/twin.md, `dogbot twin gaits`): an air stroke
-    # lifts the foot (shoulder up, knee folded in) while the hip comes to the
-    # middle, carries it to the end of the stride and drops it in one frame,
-    # 8 frames in all; a ground stroke sweeps the hip over the same 70-unit
-    # stride in 9 frames, so the landed pair has planted before the phase ends.
-    # Kept slow enough for a 0.20 s/60 deg servo at up to 0.72 deg per unit.
+    # Tuned in the MuJoCo twin (docs/twin.md, `dogbot twin gaits`): a trot whose
+    # feet are on the floor more than half the time. An air stroke lifts the
+    # foot (shoulder up, knee folded in) while the hip starts forward, carries
+    # it to the front of the stride, drops it in one frame (9 frames in all),
+    # then pushes it back on the floor with the other pair; a ground stroke
+    # pushes for the whole 19-frame phase at the same speed (about 3 units a
+    # frame), so the body never stops and no foot scrubs. A phase lasts 19
+    # frames, a cycle 0.76 s (the simulator's cycle is 0.8 s). The carry stays
+    # within a 0.20 s/60 deg servo's reach at up to 0.72 deg per unit.
     # The back strokes mirror the forward ones in the hip (h -> 250 - h).
     STOP: ((10, 125, 110, 125),),
-    AIR_FORWARD: ((3, 125, 155, 185), (4, 160, 155, 185), (1, 160, 110, 125)),
-    GROUND_FORWARD: ((9, 160, 110, 125),),
-    AIR_BACK: ((3, 125, 155, 185), (4, 90, 155, 185), (1, 90, 110, 125)),
-    GROUND_BACK: ((9, 90, 110, 125),),
+    AIR_FORWARD: ((3, 110, 160, 190), (5, 168, 160, 190), (1, 168, 110, 125), (10, 138, 110, 125)),
+    GROUND_FORWARD: ((19, 168, 110, 125),),
+    AIR_BACK: ((3, 140, 160, 190), (5, 82, 160, 190), (1, 82, 110, 125), (10, 112, 110, 125)),
+    GROUND_BACK: ((19, 82, 110, 125),),
 }
 """Per stroke id: keyframes (frames, hip, shoulder, knee) in a left leg's frame.
 A stroke interpolates linearly from wherever the joints are to each target;

@@ -13,18 +13,20 @@ stand:
         .byte   125, 110, 125
         .byte   0
 stroke_air_forward:
-        .byte   4, 80, 160, 170
-        .byte   4, 170, 160, 170
-        .byte   4, 170, 110, 125
+        .byte   3, 110, 160, 190
+        .byte   5, 168, 160, 190
+        .byte   1, 168, 110, 125
+        .byte   10, 138, 110, 125
         .byte   0
 stroke_ground_forward:
-        .byte   20, 170, 110, 125
+        .byte   19, 168, 110, 125
         .byte   0
 stroke_air_back:
-        .byte   4, 170, 160, 170
-        .byte   4, 80, 160, 170
-        .byte   4, 80, 110, 125
+        .byte   3, 140, 160, 190
+        .byte   5, 82, 160, 190
+        .byte   1, 82, 110, 125
+        .byte   10, 112, 110, 125
         .byte   0
 stroke_ground_back:
-        .byte   20, 80, 110, 125
+        .byte   19, 82, 110, 125
         .byte   0

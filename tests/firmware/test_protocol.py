@@ -92,7 +92,21 @@ def test_the_diagonal_lf_rh_starts_in_the_air() -> None:
     assert all(p.START_PHASE[leg] == (i ^ i >> 1) & 1 for i, leg in enumerate(p.LEGS))
 
 
+def _airborne_frames(stroke: int) -> int:
+    """Frames until an air stroke has set its foot down again (shoulder back at the stand pose)."""
+    frames, lifted = 0, False
+    for n, _, shoulder, _ in p.KEYFRAMES[stroke]:
+        frames += n
+        lifted = lifted or shoulder > p.STAND[1]
+        if lifted and shoulder == p.STAND[1]:
+            return frames
+    raise AssertionError(f"{p.STROKES[stroke]} never sets its foot down")
+
+
 def test_stroke_lengths_air_faster_than_ground() -> None:
     assert p.KEYFRAMES[p.STOP][-1][1:] == p.STAND  # STOP ends in the stand pose
     for air, ground in ((p.AIR_FORWARD, p.GROUND_BACK), (p.AIR_BACK, p.GROUND_FORWARD)):
-        assert p.stroke_frames(air) < p.stroke_frames(ground)  # a faster swing: shorter two-leg support
+        # A faster swing: shorter two-leg support. (An air stroke may go on pushing on the
+        # floor with the other pair once its foot is down, the twin's trot does.)
+        assert _airborne_frames(air) < p.stroke_frames(ground)
+        assert p.stroke_frames(air) <= p.stroke_frames(ground)
