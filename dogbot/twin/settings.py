@@ -102,7 +102,7 @@ class NoiseSettings(Schema):
 
 
 PAPER_FIT: dict[str, dict[str, object]] = {
-    "hip_gain": {"LF": 1.33, "RF": 0.95, "LH": 1.33, "RH": 0.95},
+    "hip_gain": {"LF": 1.2, "RF": 0.8, "LH": 1.2, "RH": 0.8},
     "offset_deg": {"LF": [-5.0, 0.0, 0.0], "RF": [5.0, 0.0, 0.0], "LH": [5.0, 0.0, 0.0], "RH": [-5.0, 0.0, 0.0]},
 }
 """The ``twin.trim`` fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per
