@@ -33,7 +33,7 @@ def draw_twin(trace: Trace, behaviour: str, out: str | Path) -> Path:
     top.set_aspect("equal")
     top.set_xlabel("x (cm)")
     top.set_ylabel("y (cm)")
-    top.set_title(f"{behaviour}: {len(trace.cycle_starts) - 1} cycles from above (robot drawn at each cycle start)")
+    top.set_title(f"{behaviour}: {len(trace.cycle_starts) - 1} cycles from above")
     top.legend(loc="best", fontsize=7)
     _angles(figure, grid, trace)
     return save_png(figure, out)
@@ -54,7 +54,7 @@ def _angles(figure: Figure, grid, trace: Trace) -> None:  # type: ignore[no-unty
             ax.plot(times, actual[:, leg_index, joint_index], color=colour, linewidth=1.2, label=leg)
         ax.set_ylabel(f"{joint} (deg)")
         if joint_index == 0:
-            ax.set_title("one cycle: commanded (dashed) and actual joint angles, 0 = stand")
+            ax.set_title("last cycle: commanded (dashed), actual (solid), 0 = stand")
             ax.legend(loc="upper right", fontsize=7, ncol=4)
         if joint_index == len(JOINTS) - 1:
             ax.set_xlabel("time in the cycle (s)")
