@@ -27,6 +27,7 @@ from dogbot.limits import (
     MAX_WORKERS,
 )
 from dogbot.sim.gait import PAPER_GAIT, GaitModel, Motion
+from dogbot.twin.settings import TwinSettings
 from dogbot.validation import Schema, config_error_from, read_yaml
 
 
@@ -238,6 +239,7 @@ class ExperimentConfig(Schema):
     init: InitConfig = InitConfig()
     evaluation: EvaluationConfig = EvaluationConfig()
     selection: SelectionConfig = SelectionConfig()
+    twin: TwinSettings = TwinSettings()  # the MuJoCo twin's body (docs/twin.md)
 
     @field_validator("name")
     @classmethod
@@ -324,7 +326,7 @@ def _parse_with(data: Any, path: Path, overrides: dict[str, Any]) -> ExperimentC
     if isinstance(data, dict):
         data = dict(data)
         for dotted, value in overrides.items():
-            _set_dotted(data, dotted, value)
+            set_dotted(data, dotted, value)
     try:
         return parse_config(data, path)
     except ConfigError as error:
@@ -342,7 +344,7 @@ def _blame_overrides(error: ConfigError, overrides: dict[str, Any]) -> ConfigErr
     return error
 
 
-def _set_dotted(data: dict[str, Any], dotted: str, value: Any) -> None:
+def set_dotted(data: dict[str, Any], dotted: str, value: Any) -> None:
     *parents, last = dotted.split(".")
     node = data
     for key in parents:
@@ -357,7 +359,7 @@ def with_overrides(config: ExperimentConfig, overrides: dict[str, Any], source: 
     """``config`` with dotted keys changed and validated again (``--set robot.gait.FORW.turn=-0.16``)."""
     data = config.to_dict()
     for dotted, value in overrides.items():
-        _set_dotted(data, dotted, value)
+        set_dotted(data, dotted, value)
     return parse_config(data, source)
 
 
