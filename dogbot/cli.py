@@ -58,18 +58,42 @@ def maze() -> None:
 
 
 @maze.command("show")
-@click.argument("maze_file", type=click.Path(dir_okay=False))
-@click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture to write: .png, .svg, .pdf or .jpg (default: <maze>.png in the current folder).")
+@click.argument("maze_files", metavar="MAZE...", nargs=-1, required=True, type=click.Path())
+@click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture to write: .png, .svg, .pdf or .jpg "
+              "(default: <maze>.png, or mazes.png for a set, in the current folder).")
 @domain_errors
-def maze_show(maze_file: str, out: str | None) -> None:
-    """Draw a maze's walls, start pose and goal to a picture."""
-    from dogbot.maze.loader import load_maze
-    from dogbot.viz.maze import show_maze
+def maze_show(maze_files: tuple[str, ...], out: str | None) -> None:
+    """Draw a maze's walls, start pose and goal to a picture; several mazes, or a folder of
+    them, as a grid of small pictures."""
+    from dogbot.viz.maze import show_mazes
 
-    for warning in load_maze(maze_file).warnings:
-        click.echo(f"Warning: {maze_file}: {warning}", err=True)
-    written = show_maze(maze_file, out)
+    written, warnings = show_mazes(maze_files, out)
+    for warning in warnings:
+        click.echo(f"Warning: {warning}", err=True)
     click.echo(f"wrote {written}")
+
+
+@maze.command("generate")
+@click.option("--seed", type=click.IntRange(min=0), required=True, help="The maze's seed (the first, with --count).")
+@click.option("--cols", type=int, required=True, help="Cells across.")
+@click.option("--rows", type=int, required=True, help="Cells up.")
+@click.option("--cell", type=float, default=70.0, show_default=True, help="Cell side (cm).")
+@click.option("--fillet", type=float, default=10.0, show_default=True, help="Legs of the diagonal in each concave corner (cm).")
+@click.option("--goal-radius", type=float, default=25.0, show_default=True, help="The goal circle's radius (cm).")
+@click.option("--count", type=int, help="Write this many mazes, seeds SEED, SEED+1, ..., into the folder --out.")
+@click.option("--out", "-o", type=click.Path(), help="The maze file (default: print it), or with --count the folder.")
+@domain_errors
+def maze_generate(seed, cols, rows, cell, fillet, goal_radius, count, out) -> None:  # type: ignore[no-untyped-def]
+    """Generate a perfect grid maze (randomised depth-first search): the same seed, the same file."""
+    from dogbot.maze.generate import MazeParameters
+    from dogbot.maze.generate_command import generate_command
+
+    written = generate_command(MazeParameters(seed, cols, rows, cell, fillet, goal_radius), count=count, out=out)
+    if isinstance(written, str):
+        click.echo(written, nl=False)
+        return
+    for path in written if len(written) <= 3 else [*written[:2], None, written[-1]]:
+        click.echo(f"wrote {path}" if path is not None else f"... ({len(written)} mazes)")
 
 
 @main.command()
@@ -243,12 +267,16 @@ def replay(best, port, seed, out, steps, show, sim_speed, trace) -> None:  # typ
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. robot.gait.FORW.turn=-0.16.")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Draw the fan of all episodes' paths to this PNG.")
 @click.option("--workers", type=click.IntRange(min=1), help="Episode processes (default 1; the numbers do not change).")
+@click.option("--family", metavar="CONFIG", help="Validate in this maze family's unseen test mazes (a config file or shipped name).")
+@click.option("--mazes", "test_mazes", type=click.IntRange(min=1),
+              help="With a maze family: how many test mazes (default: its evolution.validation.mazes).")
 @domain_errors
-def validate(best, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
+def validate(best, trials, mazes, settings, out, workers, family, test_mazes) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing."""
     from dogbot.evolve.validate_command import validate_command
 
-    validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, echo=click.echo)
+    validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, family=family,
+                     test_mazes=test_mazes, echo=click.echo)
 
 
 @main.command()

@@ -130,6 +130,16 @@ def new_figure(size: tuple[float, float] = (6.0, 6.0)) -> tuple[Figure, Axes]:
     return figure, figure.add_subplot(1, 1, 1)
 
 
+def panel_grid(panels: int, size: tuple[float, float]) -> tuple[Figure, list[Axes]]:
+    """A figure of ``panels`` axes of ``size`` inches each: side by side up to four, else
+    as near a square grid as the count allows (a set of mazes, a fan over many mazes)."""
+    columns = panels if panels <= 4 else math.ceil(math.sqrt(panels))
+    rows = math.ceil(panels / columns)
+    figure = Figure(figsize=(size[0] * columns, size[1] * rows), dpi=100)
+    FigureCanvasAgg(figure)
+    return figure, [figure.add_subplot(rows, columns, i + 1) for i in range(panels)]
+
+
 PICTURE_FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf", ".jpg": "jpeg", ".jpeg": "jpeg"}
 """What a still picture's file extension asks matplotlib for."""
 

@@ -11,12 +11,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
 from dogbot.maze.model import Maze
-from dogbot.viz.draw import draw_maze, save_png
+from dogbot.viz.draw import draw_maze, panel_grid, save_png
 
 OUTCOME_COLOURS = {"goal": "#2e9e44", "dead": "#d62728", "time": "#ff7f0e"}
 OUTCOME_LABELS = {"goal": "reached the goal", "dead": "dead (one action repeated)", "time": "out of time"}
@@ -38,13 +36,11 @@ class FanPanel:
 
 
 def fan_plot(panels: Sequence[FanPanel], out: str | Path) -> Path:
-    """One panel per maze, side by side."""
+    """One panel per maze: side by side, or a grid for more than four (a maze family's test mazes)."""
     if not panels or not all(p.episodes for p in panels):
         raise ValueError("the fan needs the episodes' paths")
-    figure = Figure(figsize=(6.0 * len(panels), 6.6), dpi=100)
-    FigureCanvasAgg(figure)
-    for m, panel in enumerate(panels):
-        ax = figure.add_subplot(1, len(panels), m + 1)
+    figure, axes = panel_grid(len(panels), (6.0, 6.6))
+    for ax, panel in zip(axes, panels):
         draw_maze(ax, panel.maze, title=False)
         # Failures last, so that they are not hidden under the successes.
         for path, reason in sorted(panel.episodes, key=lambda e: e[1] == "goal", reverse=True):
@@ -55,6 +51,8 @@ def fan_plot(panels: Sequence[FanPanel], out: str | Path) -> Path:
         rate = panel.successes / panel.trials
         ax.set_title(f"{panel.maze.name}: {panel.successes}/{panel.trials} reach the goal "
                      f"({rate:.0%}, 95 % CI {low:.0%}–{high:.0%})")
+        if len(panels) > 4:
+            ax.title.set_fontsize(8)  # a grid: the titles must fit their panels
         reasons = [reason for _, reason in panel.episodes]
         handles = [Line2D([], [], color=OUTCOME_COLOURS[r], label=f"{OUTCOME_LABELS[r]}: {reasons.count(r)}")
                    for r in OUTCOME_COLOURS]
