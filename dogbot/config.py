@@ -10,10 +10,10 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, Union
 
 import yaml
-from pydantic import Field, ValidationError, field_validator, model_validator
+from pydantic import Discriminator, Field, Tag, ValidationError, field_validator, model_validator
 
 from dogbot.episode.fitness import FitnessWeights
 from dogbot.episode.runner import EpisodeLimits
@@ -26,6 +26,7 @@ from dogbot.limits import (
     MAX_TRIALS,
     MAX_WORKERS,
 )
+from dogbot.maze.family import MazeFamily
 from dogbot.sim.gait import PAPER_GAIT, GaitModel, Motion
 from dogbot.validation import Schema, config_error_from, read_yaml
 
@@ -75,8 +76,13 @@ class RobotConfig(Schema):
 
 
 class EpisodeConfig(Schema):
+    """``steps_per_metre``: when set, the step limit of an episode scales with its maze:
+    ceil(steps_per_metre x the maze's shortest path in metres), at most ``max_steps``
+    (dogbot.experiment.step_limit)."""
+
     max_steps: int = Field(100, ge=1, le=MAX_STEPS)
     dead_repeats: int = Field(50, ge=1, le=MAX_STEPS)
+    steps_per_metre: float | None = Field(None, gt=0)
 
     def limits(self) -> EpisodeLimits:
         return EpisodeLimits(self.max_steps, self.dead_repeats)
@@ -145,6 +151,10 @@ class ValidationConfig(Schema):
 
     trials: int = Field(100, ge=1, le=MAX_TRIALS)
     min_rate: float = Field(0.9, ge=0, le=1)
+    # A maze family only: validation runs in the first ``mazes`` test mazes the family
+    # keeps, and passes when the program passes (min_rate) in at least ``min_mazes`` of them.
+    mazes: int = Field(20, ge=1, le=10_000)
+    min_mazes: float = Field(0.9, ge=0, le=1)
 
 
 class EvolutionConfig(Schema):
@@ -198,13 +208,16 @@ class SelectionConfig(Schema):
     selection over the per-trial fitnesses (every trial a case), which favours
     programs that do well on every episode over ones with a good mean; the ``elite``
     best by ``rank`` are kept as well. ``novelty``: novelty search (Lehman & Stanley 2011).
+    ``random``: random search, the yardstick for all of them: every generation is
+    ``gp.offspring`` fresh random programs (``gp.init_depth``), evaluated as GP's
+    offspring are, and the run keeps the best it has seen.
 
     Novelty: behaviour = the robot's final position; novelty = mean distance to
     the ``k`` nearest behaviours among the current population and the archive.
     With ``novelty_weight`` w in (0, 1) programs are ranked on
     w * novelty_rank + (1 - w) * fitness_rank (both normalised to [0, 1])."""
 
-    method: Literal["truncation", "lexicase", "novelty"] = "truncation"
+    method: Literal["truncation", "lexicase", "novelty", "random"] = "truncation"
     rank: Literal["fitness", "success"] = "fitness"
     k: int = Field(15, ge=1)
     novelty_weight: float = Field(1.0, ge=0, le=1)
@@ -225,10 +238,29 @@ def check_name(name: str) -> str:
 Sha256 = Annotated[str, Field(pattern=r"^[0-9a-f]{64}$")]
 
 
+def _maze_kind(value: Any) -> str | None:
+    if isinstance(value, str):
+        return "<file>"
+    if isinstance(value, list):
+        return "<files>"
+    return "<family>" if isinstance(value, (dict, MazeFamily)) else None  # a dict read, a model written
+
+
+MazeSetting = Annotated[
+    Union[
+        Annotated[str, Tag("<file>")],
+        Annotated[list[str], Field(min_length=1), Tag("<files>")],  # several: every trial runs in each
+        Annotated[MazeFamily, Tag("<family>")],  # generated mazes (dogbot.maze.family)
+    ],
+    Discriminator(_maze_kind, custom_error_type="maze_kind",
+                  custom_error_message="expected a maze file, a list of them, or a maze family (a mapping)"),
+]
+
+
 class ExperimentConfig(Schema):
     name: str = ""  # "": the config file's stem
     seed: int = Field(0, ge=0)
-    maze: str | Annotated[list[str], Field(min_length=1)]  # several: every trial runs in each
+    maze: MazeSetting
     maze_sha256: Sha256 | list[Sha256] | None = None
     robot: RobotConfig = RobotConfig()
     episode: EpisodeConfig = EpisodeConfig()
@@ -246,12 +278,14 @@ class ExperimentConfig(Schema):
 
     @model_validator(mode="after")
     def _consistent(self) -> "ExperimentConfig":
+        if self.family is not None and self.maze_sha256 is not None:
+            raise ValueError("maze_sha256: a maze family has no files to hash")
         if isinstance(self.maze_sha256, list) and len(self.maze_sha256) != len(self.maze_files()):
             raise ValueError(f"maze_sha256: {len(self.maze_sha256)} hashes for {len(self.maze_files())} mazes")
         if self.selection.method == "lexicase" and self.evolution.most_trials != self.evolution.trials:
             # Lexicase compares programs case by case: all need the same trials.
             raise ValueError("evolution.goal_trials: lexicase selection needs the same trials for every program")
-        if self.evolution.race and self.selection.method != "truncation":
+        if self.evolution.race and self.selection.method not in ("truncation", "random"):
             # The race's bounds are on the truncation ranking; other methods choose otherwise.
             raise ValueError(f"evolution.race: racing works with truncation selection, not {self.selection.method}")
         return self
@@ -260,9 +294,21 @@ class ExperimentConfig(Schema):
         """Every value, defaults filled in, as plain YAML-able data."""
         return self.model_dump(mode="json")
 
+    @property
+    def family(self) -> MazeFamily | None:
+        """The maze family, when ``maze:`` is one."""
+        return self.maze if isinstance(self.maze, MazeFamily) else None
+
     def maze_files(self) -> list[str]:
-        """The maze file(s), always as a list."""
+        """The maze file(s), always as a list (none for a maze family)."""
+        if isinstance(self.maze, MazeFamily):
+            return []
         return [self.maze] if isinstance(self.maze, str) else list(self.maze)
+
+    def with_drawn(self, seeds: Sequence[int]) -> "ExperimentConfig":
+        """A maze family's config standing for the family's mazes ``seeds`` (maze.drawn)."""
+        assert isinstance(self.maze, MazeFamily)
+        return self.model_copy(update={"maze": self.maze.model_copy(update={"drawn": list(seeds)})})
 
     def maze_hashes(self) -> list[str | None]:
         """The expected sha256 of each maze file (None: not checked)."""
@@ -271,7 +317,10 @@ class ExperimentConfig(Schema):
         return [self.maze_sha256] * len(self.maze_files())
 
     def with_mazes(self, files: list[str], hashes: list[str] | None = None) -> "ExperimentConfig":
-        """This config with other maze paths (and hashes), one string when there is one maze."""
+        """This config with other maze paths (and hashes), one string when there is one maze.
+        A maze family has no files: it stays as it is."""
+        if self.family is not None:
+            return self
         update: dict[str, Any] = {"maze": files[0] if len(files) == 1 and isinstance(self.maze, str) else list(files)}
         if hashes is not None:
             update["maze_sha256"] = hashes[0] if isinstance(update["maze"], str) else list(hashes)
@@ -279,6 +328,8 @@ class ExperimentConfig(Schema):
 
     def for_maze(self, index: int) -> "ExperimentConfig":
         """A one-maze config for maze ``index`` (validation reports each maze on its own)."""
+        if self.family is not None:
+            return self.with_drawn([self.family.drawn[index]])
         return self.model_copy(update={"maze": self.maze_files()[index], "maze_sha256": self.maze_hashes()[index]})
 
 

@@ -3,7 +3,13 @@
 Evolution, replay and the virtual robot all score a program through
 ``Experiment.run`` and ``Experiment.fitness``, so they cannot disagree. With
 several mazes (``maze:`` a list) ``maze`` is the first and ``run(..., maze=i)``
-picks another; replay and pictures use the first.
+picks another; replay and pictures use the first. A maze family's config
+stands for the mazes in its ``maze.drawn`` (dogbot.evolve.family draws them).
+
+The step limit: ``episode.max_steps``, or with ``episode.steps_per_metre``
+ceil(steps_per_metre x L / 100), at most ``max_steps``, where L is the maze's
+shortest path in cm (the geodesic distance field's value at the start: the
+robot's centre from its start to the goal centre, keeping clear of the walls).
 """
 
 from __future__ import annotations
@@ -11,13 +17,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import math
+
 import numpy as np
 
 from dogbot.config import ExperimentConfig
 from dogbot.episode.body import Body, Controller, Referee
 from dogbot.episode.fitness import paper_fitness
-from dogbot.episode.runner import EpisodeResult, run_episode
+from dogbot.episode.runner import EpisodeLimits, EpisodeResult, run_episode
 from dogbot.errors import ConfigError
+from dogbot.maze.freespace import geodesic_distance_field
 from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Maze
 from dogbot.sim.randomize import episode_gait
@@ -29,6 +38,15 @@ def episode_seed(run_seed: int, generation: int, trial: int, stream: int = 0) ->
     so it does not depend on the number of workers or on a resume.
     ``stream`` separates evaluation (0) from confirmation (1) seeds."""
     return int(np.random.SeedSequence([run_seed, stream, generation, trial]).generate_state(1, np.uint32)[0])
+
+
+def shortest_path(maze: Maze) -> float:
+    """The robot's centre's shortest way from the start to the goal centre (cm)."""
+    return geodesic_distance_field(maze).distance(maze.start.x, maze.start.y)
+
+
+def step_limit(maze: Maze, steps_per_metre: float, max_steps: int) -> int:
+    return max(1, min(max_steps, math.ceil(steps_per_metre * shortest_path(maze) / 100)))
 
 
 def check_maze_exists(config: ExperimentConfig, source: str | Path, key_prefix: str = "") -> None:
@@ -50,6 +68,13 @@ class Experiment:
     @classmethod
     def from_config(cls, config: ExperimentConfig, source: str | None = None, key_prefix: str = "") -> "Experiment":
         """``source`` and ``key_prefix`` name where the config came from, for errors."""
+        family = config.family
+        if family is not None:
+            if not family.drawn:
+                raise ConfigError("a maze family stands for no maze until some are drawn", source=source,
+                                  key=f"{key_prefix}maze.drawn")
+            generated = [family.maze(seed) for seed in family.drawn]
+            return cls(config, generated[0], tuple(generated[1:]))
         if source is not None:
             check_maze_exists(config, source, key_prefix)
         files, hashes = config.maze_files(), config.maze_hashes()
@@ -78,8 +103,6 @@ class Experiment:
 
     def _distance(self, index: int):  # type: ignore[no-untyped-def]
         if self.config.fitness.distance_metric == "geodesic":
-            from dogbot.maze.freespace import geodesic_distance_field
-
             return geodesic_distance_field(self.mazes[index]).distance
         return None
 
@@ -100,6 +123,14 @@ class Experiment:
         if maze not in self._bodies:
             self._bodies[maze] = self.make_body(maze)
         return self._bodies[maze]
+
+    def limits(self, maze: int = 0) -> EpisodeLimits:
+        """The step limit in maze ``maze`` (see the module's docstring) and the dead rule."""
+        episode = self.config.episode
+        if episode.steps_per_metre is None:
+            return episode.limits()
+        return EpisodeLimits(step_limit(self.mazes[maze], episode.steps_per_metre, episode.max_steps),
+                             episode.dead_repeats)
 
     @property
     def body(self) -> MazeSim:
@@ -124,7 +155,7 @@ class Experiment:
             # The episode's own robot: gait means drawn from its seed (the
             # simulator's noise stream is left as it is).
             body.gait = episode_gait(self.config.robot.gait_model(), randomize.step, randomize.turn, seed)
-        return run_episode(controller, body, self.config.episode.limits(), referee=referee, seed=seed, record=record)
+        return run_episode(controller, body, self.limits(maze), referee=referee, seed=seed, record=record)
 
     def fitness(self, result: EpisodeResult) -> float:
         return paper_fitness(result, self.config.fitness.weights())

@@ -90,9 +90,12 @@ def describe(value: Any) -> str:
 
 
 def key_path(loc: tuple[int | str, ...]) -> str:
-    """``("walls", 2, 1)`` -> ``walls[2][1]``; ``("start", "x")`` -> ``start.x``."""
+    """``("walls", 2, 1)`` -> ``walls[2][1]``; ``("start", "x")`` -> ``start.x``.
+    A tagged union's tag, written ``<name>``, is no key the user wrote: it is left out."""
     path = ""
     for part in loc:
+        if isinstance(part, str) and part.startswith("<") and part.endswith(">"):
+            continue
         if isinstance(part, int):
             path += f"[{part}]"
         else:

@@ -16,9 +16,13 @@ from dogbot.experiment import Experiment
 
 
 class Evaluator(Protocol):
-    """What Evolution needs of an evaluator; LocalPool and DaskPool both give it."""
+    """What Evolution needs of an evaluator; LocalPool and DaskPool both give it.
+    ``evaluate`` scores in ``experiment`` when given (a maze family's generation),
+    else in the experiment the evaluator was made for."""
 
-    def evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int]) -> list[Evaluation]: ...
+    def evaluate(
+        self, keys: Sequence[Hashable], seeds: Sequence[int], experiment: Experiment | None = None
+    ) -> list[Evaluation]: ...
 
     def close(self) -> None: ...
 

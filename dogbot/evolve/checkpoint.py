@@ -90,6 +90,7 @@ class _Entry(Schema):
     generation: int = pydantic.Field(ge=0)
     evaluation: Evaluation
     key: list[str] | None = None  # hall-of-fame entries: the behaviour key, its kind first
+    mazes: list[int] | None = None  # a maze family: the seeds of the mazes its trials ran in
     confirmation: _Confirmation | None = None
     validation: dict[str, Any] | None = None
 

@@ -1,9 +1,10 @@
 """Evaluations on a Dask distributed cluster: the same results as the local pool.
 
-Each task gets the experiment's config (as JSON) and the maze file's bytes, so
-a worker on another machine needs dogbot installed but not the maze file: it
-writes the bytes to a temporary file once per process, and ``Experiment``
-checks them against the maze's sha256. Workers keep the built Experiment per
+Each task gets the experiment's config (as JSON) and the maze files' bytes, so
+a worker on another machine needs dogbot installed but not the maze files: it
+writes the bytes to temporary files once per process, and ``Experiment``
+checks them against the mazes' sha256. A maze family's mazes are generated
+from the config itself (its ``maze.drawn``), so its tasks carry no files. Workers keep the built Experiment per
 thread, keyed by a hash of config and maze, so a task does not rebuild it.
 
 Tasks are pure (their result depends only on the keys, seeds and payload), so
@@ -50,27 +51,27 @@ CACHED_EXPERIMENTS = 8  # per worker thread; a sweep may send several configs to
 
 @dataclass(frozen=True)
 class Payload:
-    """What a worker needs to rebuild the experiment: config, maze bytes, and their hash."""
+    """What a worker needs to rebuild the experiment: config, and each maze file's hash and bytes."""
 
     config_json: str
-    maze_bytes: bytes
-    maze_sha256: str
-    digest: str  # sha256 over config and maze: the worker's cache key
+    mazes: tuple[tuple[str, bytes], ...]  # (sha256, bytes) per maze file, in the config's order
+    digest: str  # sha256 over config and mazes: the worker's cache key
     code: str  # the client's code_fingerprint(): a worker must run the same code
 
     @classmethod
     def of(cls, experiment: Experiment) -> "Payload":
-        if experiment.others:
-            raise DogbotError("the dask backend evaluates one maze per run; run several mazes locally", key="maze")
-        source = experiment.maze.source or experiment.config.maze
-        maze_bytes = read_bytes(source)
-        sha = hashlib.sha256(maze_bytes).hexdigest()
-        if experiment.maze.sha256 and sha != experiment.maze.sha256:
-            # The workers would score a different maze than this process loaded.
-            raise DogbotError("the maze file has changed since the experiment loaded it", source=source)
+        mazes = []
+        if experiment.config.family is None:
+            for maze in experiment.mazes:
+                maze_bytes = read_bytes(maze.source)
+                sha = hashlib.sha256(maze_bytes).hexdigest()
+                if maze.sha256 and sha != maze.sha256:
+                    # The workers would score a different maze than this process loaded.
+                    raise DogbotError("the maze file has changed since the experiment loaded it", source=maze.source)
+                mazes.append((sha, maze_bytes))
         config_json = experiment.config.model_dump_json()
-        digest = hashlib.sha256(config_json.encode() + b"\0" + maze_bytes).hexdigest()
-        return cls(config_json, maze_bytes, sha, digest, code_fingerprint())
+        digest = hashlib.sha256(config_json.encode() + b"".join(b"\0" + data for _, data in mazes)).hexdigest()
+        return cls(config_json, tuple(mazes), digest, code_fingerprint())
 
 
 @functools.cache
@@ -92,19 +93,19 @@ _maze_lock = threading.Lock()
 _thread_cache = threading.local()
 
 
-def _maze_file(payload: Payload) -> str:
-    """The payload's maze as a file in this process's temp folder, written once.
+def _maze_file(sha256: str, maze_bytes: bytes) -> str:
+    """A payload's maze as a file in this process's temp folder, written once.
     Written to a side name and renamed, so a retried or concurrent task never reads half a file."""
     global _maze_dir
     with _maze_lock:
         if _maze_dir is None:
             _maze_dir = tempfile.mkdtemp(prefix="dogbot-mazes-")
             atexit.register(shutil.rmtree, _maze_dir, True)
-        path = os.path.join(_maze_dir, f"{payload.maze_sha256}.yaml")
+        path = os.path.join(_maze_dir, f"{sha256}.yaml")
         if not os.path.exists(path):
             side = f"{path}.{threading.get_ident()}.part"
             with open(side, "wb") as handle:
-                handle.write(payload.maze_bytes)
+                handle.write(maze_bytes)
             os.replace(side, path)
     return path
 
@@ -118,8 +119,10 @@ def worker_experiment(payload: Payload) -> Experiment:
     experiment = cache.get(payload.digest)
     if experiment is None:
         config = ExperimentConfig.model_validate_json(payload.config_json)
-        # maze_sha256 makes Experiment.from_config check the bytes it loads.
-        config = config.model_copy(update={"maze": _maze_file(payload), "maze_sha256": payload.maze_sha256})
+        if payload.mazes:
+            # maze_sha256 makes Experiment.from_config check the bytes it loads.
+            files = [_maze_file(sha, data) for sha, data in payload.mazes]
+            config = config.with_mazes(files, [sha for sha, _ in payload.mazes])
         experiment = cache[payload.digest] = Experiment.from_config(config)
         while len(cache) > CACHED_EXPERIMENTS:
             cache.popitem(last=False)
@@ -152,14 +155,22 @@ class DaskPool:
         self._payload = Payload.of(experiment)
         self._client = connect_scheduler(address, timeout)
 
+    def _payload_for(self, experiment: Experiment | None) -> Payload:
+        if experiment is None or experiment is self.experiment:
+            return self._payload
+        return Payload.of(experiment)  # a maze family's generation: its config alone
+
     def threads(self) -> int:
         """Worker threads in the cluster now (it may grow or shrink between generations)."""
         return max(1, sum(self._client.nthreads().values()))
 
-    def evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int]) -> list[Evaluation]:
+    def evaluate(
+        self, keys: Sequence[Hashable], seeds: Sequence[int], experiment: Experiment | None = None
+    ) -> list[Evaluation]:
         seeds = tuple(seeds)
         if not keys:
             return []
+        payload = self._payload_for(experiment)
         chunks = chunk_keys(keys, self.threads())
         # The payload goes inline with every task (a few kB): data scattered to
         # one worker would die with it, and the tasks that need it would fail.
@@ -168,7 +179,7 @@ class DaskPool:
         batch = uuid.uuid4().hex
         futures: list[Future] = [
             self._client.submit(
-                evaluate_chunk, self._payload, chunk, seeds, key=f"dogbot-evaluate-{batch}-{i}", retries=TASK_RETRIES
+                evaluate_chunk, payload, chunk, seeds, key=f"dogbot-evaluate-{batch}-{i}", retries=TASK_RETRIES
             )
             for i, chunk in enumerate(chunks)
         ]

@@ -9,6 +9,12 @@ its trials is a candidate; with ``stop_on_success`` the run ends when a
 candidate (after ``confirm_trials`` episodes on fresh seeds, when asked) also
 passes ``evolution.validation`` (dogbot.evolve.robustness).
 
+With a maze family, each generation is evaluated in mazes of its own, drawn
+for it alone (dogbot.evolve.family), and validation runs in the test mazes.
+With ``selection.method: random`` nothing is bred: every generation after the
+first is ``gp.offspring`` fresh random programs, the same evaluation budget as
+GP's, and the run keeps the best it has seen (random search, the yardstick).
+
 All breeding randomness comes from one ``random.Random`` seeded by the run seed
 and saved in every checkpoint, so a resumed run continues exactly.
 """
@@ -26,6 +32,7 @@ from deap import gp
 
 from dogbot.evolve.backends import Evaluator
 from dogbot.evolve.checkpoint import RunState
+from dogbot.evolve.family import generation_experiment, test_experiments
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.novelty import NoveltyArchive, novelty_order
 from dogbot.evolve.racing import evaluate_generation
@@ -56,15 +63,40 @@ class Evolution:
         self.config = experiment.config
         self.evaluator = evaluator
         self.pset = make_pset(self.config.gp.typing)
-        self.stopping = StoppingRule(self.validation_experiments, self.config.evolution.validation)
+        self._stopping: StoppingRule | None = None
+        self._validation: list[Experiment] | None = None
+        self._generation: tuple[int, Experiment] | None = None  # the last generation's experiment
         # Trees and keys carried from one generation to the next (see _parsed).
         self._known: dict[tuple[str, ...], tuple[gp.PrimitiveTree, BehaviourKey]] = {}
         self._bred: dict[tuple[str, ...], gp.PrimitiveTree] = {}
 
     @property
     def validation_experiments(self) -> list[Experiment]:
-        """Where validation runs: every maze of the run, each on its own."""
-        return self.experiment.per_maze()
+        """Where validation runs: every maze of the run, each on its own; for a maze
+        family, its first ``evolution.validation.mazes`` test mazes (drawn once, when needed)."""
+        if self._validation is None:
+            if self.config.family is not None:
+                self._validation = test_experiments(self.config, self.config.evolution.validation.mazes)
+            else:
+                self._validation = self.experiment.per_maze()
+        return self._validation
+
+    @property
+    def stopping(self) -> StoppingRule:
+        if self._stopping is None:
+            self._stopping = StoppingRule(self.validation_experiments, self.config.evolution.validation, self.min_mazes)
+        return self._stopping
+
+    @property
+    def min_mazes(self) -> float | None:
+        """A maze family's share of test mazes to pass (None: every maze, as for files)."""
+        return self.config.evolution.validation.min_mazes if self.config.family is not None else None
+
+    def generation_experiment(self, generation: int) -> Experiment:
+        """The experiment generation ``generation`` is evaluated in (a family's draw)."""
+        if self._generation is None or self._generation[0] != generation:
+            self._generation = (generation, generation_experiment(self.experiment, generation))
+        return self._generation[1]
 
     def key_of(self, tokens: list[str]) -> tuple[str, tuple[str, ...]]:
         return behaviour_key(self.tree(tokens), self.config.gp.typing)
@@ -121,7 +153,7 @@ class Evolution:
         trees, keys = self._parsed(state.population)
         copies = Counter(keys)
         distinct = list(copies)
-        by_key = evaluate_generation(self.evaluator, self.experiment, distinct, copies, g)
+        by_key = evaluate_generation(self.evaluator, self.generation_experiment(g), distinct, copies, g)
         evaluations = [by_key[k] for k in keys]
         rank = config.selection.rank
         # Best first; ties keep population order, so the ranking is deterministic.
@@ -160,6 +192,11 @@ class Evolution:
             state.finished = "solved"
         elif g >= config.evolution.generations:
             state.finished = "generations"
+        elif config.selection.method == "random":
+            rng = state.rng()
+            low, high = config.gp.init_depth
+            fresh = random_population(self.pset, config.gp.offspring, low, high, rng)
+            self._next(state, fresh, rng)
         else:
             rng = state.rng()
             chosen = parent_order(evaluations, parents, config.selection.method, config.gp.parents, config.gp.elite, rng)
@@ -169,24 +206,32 @@ class Evolution:
                 kept, config.gp.offspring, config.gp.elite, probs, self.pset,
                 config.gp.max_depth, tuple(config.gp.mutation_depth), rng,
             )
-            state.population = [to_tokens(t) for t in offspring]
-            self._bred = {tuple(tokens): tree for tokens, tree in zip(state.population, offspring)}
-            state.rng_state = RunState.rng_to_json(rng)
-            state.generation = g + 1
+            self._next(state, offspring, rng)
         state.elapsed += time.perf_counter() - started
         row["elapsed_s"] = round(state.elapsed, 3)
         row = LogRow.model_validate(row).to_json()
         state.log.append(row)
         return row
 
+    def _next(self, state: RunState, programs: list[gp.PrimitiveTree], rng: random.Random) -> None:
+        """Make ``programs`` the population of the next generation."""
+        state.population = [to_tokens(t) for t in programs]
+        self._bred = {tuple(tokens): tree for tokens, tree in zip(state.population, programs)}
+        state.rng_state = RunState.rng_to_json(rng)
+        state.generation += 1
+
     def _entry(self, tree: gp.PrimitiveTree, evaluation: Evaluation, generation: int) -> dict[str, Any]:
-        return {
+        entry = {
             "program": to_tokens(tree),
             "text": to_text(tree),
             "size": len(tree),
             "generation": generation,
             "evaluation": evaluation.to_json(),
         }
+        family = self.generation_experiment(generation).config.family
+        if family is not None:
+            entry["mazes"] = list(family.drawn)  # the trials' mazes: its generation's draw
+        return entry
 
     def _update_hall_of_fame(self, state, trees, keys, evaluations, order, g) -> None:  # type: ignore[no-untyped-def]
         """The best distinct behaviours ever seen, each by its smallest program."""
@@ -223,7 +268,7 @@ class Evolution:
             entry = self._entry(trees[i], evaluations[i], g)
             if confirm:
                 seeds = [episode_seed(self.config.seed, g, k, stream=1) for k in range(confirm)]
-                confirmation = evaluate_key(self.experiment, keys[i], seeds)
+                confirmation = evaluate_key(self.generation_experiment(g), keys[i], seeds)
                 entry["confirmation"] = {"trials": confirm, "reached_goal": sum(t.terms["isGoal"] for t in confirmation.trials)}
                 if not confirmation.reached_goal:
                     continue

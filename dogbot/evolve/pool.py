@@ -17,6 +17,7 @@ from collections.abc import Callable, Hashable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
 from contextlib import contextmanager
+from functools import lru_cache
 from typing import Any
 
 from dogbot.config import ExperimentConfig
@@ -34,9 +35,16 @@ def _init_worker(config: dict[str, Any]) -> None:
     _WORKER_EXPERIMENT = Experiment.from_config(ExperimentConfig.model_validate(config))
 
 
-def _evaluate_chunk(keys: list[Hashable], seeds: tuple[int, ...]) -> list[Evaluation]:
-    assert _WORKER_EXPERIMENT is not None
-    return [evaluate_key(_WORKER_EXPERIMENT, key, seeds) for key in keys]
+@lru_cache(maxsize=4)
+def _other_experiment(config_json: str) -> Experiment:
+    """An experiment other than the pool's own (a maze family's generation), built once per worker."""
+    return Experiment.from_config(ExperimentConfig.model_validate_json(config_json))
+
+
+def _evaluate_chunk(keys: list[Hashable], seeds: tuple[int, ...], config_json: str | None = None) -> list[Evaluation]:
+    experiment = _WORKER_EXPERIMENT if config_json is None else _other_experiment(config_json)
+    assert experiment is not None
+    return [evaluate_key(experiment, key, seeds) for key in keys]
 
 
 GUIDED_SHARE = 2
@@ -124,20 +132,25 @@ class LocalPool:
             self._pool = start_workers(self.workers, _init_worker, (self.experiment.config.to_dict(),))
         return self._pool
 
-    def evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int]) -> list[Evaluation]:
+    def evaluate(
+        self, keys: Sequence[Hashable], seeds: Sequence[int], experiment: Experiment | None = None
+    ) -> list[Evaluation]:
         try:
-            return self._evaluate(keys, seeds)
+            return self._evaluate(keys, seeds, experiment or self.experiment)
         except BrokenProcessPool:
             check_interrupt()  # a worker killed by the user's Ctrl-C: that is what happened
             raise DogbotError("an evaluation worker process died; resume the run to continue") from None
 
-    def _evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int]) -> list[Evaluation]:
+    def _evaluate(self, keys: Sequence[Hashable], seeds: Sequence[int], experiment: Experiment) -> list[Evaluation]:
         seeds = tuple(seeds)
         if self.workers == 1 or len(keys) < 2:
-            return [evaluate_key(self.experiment, key, seeds) for key in keys]
+            return [evaluate_key(experiment, key, seeds) for key in keys]
         chunks = chunk_keys(keys, self.workers)
+        # The workers hold the pool's own experiment; another one travels as its config.
+        config_json = None if experiment is self.experiment else experiment.config.model_dump_json()
         results: list[Evaluation] = []
-        for chunk_result in self._executor().map(_evaluate_chunk, chunks, [seeds] * len(chunks)):
+        for chunk_result in self._executor().map(_evaluate_chunk, chunks, [seeds] * len(chunks),
+                                                 [config_json] * len(chunks)):
             check_interrupt()
             results.extend(chunk_result)
         return results

@@ -120,7 +120,7 @@ def evaluate_generation(
     config: ExperimentConfig = experiment.config
     ev = config.evolution
     seeds = [episode_seed(config.seed, generation, t) for t in range(ev.most_trials)]
-    results = dict(zip(keys, evaluator.evaluate(list(keys), seeds[: ev.trials])))
+    results = dict(zip(keys, evaluator.evaluate(list(keys), seeds[: ev.trials], experiment)))
     extended = [k for k in keys if any(t.terms["isGoal"] for t in results[k].trials)]
     if ev.most_trials == ev.trials or not extended:
         return results
@@ -133,6 +133,6 @@ def evaluate_generation(
             extended = _still_in(races, extended, config.gp.parents, config.selection.rank, bounds)
         if not extended:
             break
-        for k, more in zip(extended, evaluator.evaluate(extended, [seeds[t]])):
+        for k, more in zip(extended, evaluator.evaluate(extended, [seeds[t]], experiment)):
             results[k] = races[k].evaluation = merged(results[k], more)
     return results

@@ -34,6 +34,9 @@ LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", 
 REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER}
 """Maze name -> the token list of its reference program (strict typing)."""
 
+NAMED_PROGRAMS: Final = {"wall_follower": WALL_FOLLOWER, "left_on_contact": LEFT_ON_CONTACT}
+"""The reference programs by name, as a maze family's ``solvable`` filter names them."""
+
 RANDOM_STREAM: Final = 3  # episode_seed stream of the random-program episodes
 
 

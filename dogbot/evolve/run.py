@@ -14,6 +14,7 @@ from dogbot.config import EvolutionConfig, ExperimentConfig, load_config
 from dogbot.errors import ConfigError, UsageError
 from dogbot.evolve.backends import make_evaluator
 from dogbot.evolve.checkpoint import RunState
+from dogbot.evolve.family import entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
 from dogbot.evolve.robustness import validate_records
@@ -65,7 +66,7 @@ def prepare(
         extra["evolution.generations"] = generations
     config = load_config(config_file, extra)
     _check_seed_sources(config, config_file)
-    experiment = Experiment.from_config(config, str(config_file))
+    experiment = run_experiment(config, str(config_file))
     # Everything that can fail on bad input happens before the folder exists.
     state = Evolution(experiment, LocalPool(experiment, 1)).initial_state()
     folder = RunFolder(Path(out) if out is not None else default_out(config))
@@ -76,8 +77,9 @@ def prepare(
     except BaseException:
         folder.discard()  # disk full half way, say: no half-made folder
         raise
-    here = stored.with_mazes([m.source for m in experiment.mazes])
-    experiment = Experiment(here, experiment.maze, experiment.others)
+    if config.family is None:  # a family's experiment keeps its draw, which the stored config leaves out
+        here = stored.with_mazes([m.source for m in experiment.mazes])
+        experiment = Experiment(here, experiment.maze, experiment.others)
     return RunHandle(folder, stored, experiment, state, new=True)
 
 
@@ -105,7 +107,7 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
         except pydantic.ValidationError as error:
             raise config_error_from(error, "--generations") from None
         config = config.model_copy(update={"evolution": evolution})
-    experiment = Experiment.from_config(config, source)
+    experiment = run_experiment(config, source)
     if folder.checkpoint.exists():
         state = folder.load_state()  # validated: one-line errors for a damaged file
         if generations is not None and state.finished == "generations" and state.generation < generations:
@@ -144,7 +146,7 @@ def advance(
         # Every record carries its validation; a resume after this point has nothing to redo.
         local = workers or handle.config.evaluation.workers or default_workers()
         if validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,
-                            evolution.key_of, local):
+                            evolution.key_of, local, evolution.min_mazes):
             handle.folder.save(state, handle.config, experiment.maze)
     finish(handle)
     return state
@@ -158,5 +160,7 @@ def finish(handle: RunHandle) -> None:
         evolution = Evolution(experiment, LocalPool(experiment, 1))
         tree = evolution.tree(state.best["program"])
         seed = state.best["evaluation"]["trials"][0]["seed"]
+        if handle.config.family is not None:
+            experiment = entry_experiment(handle.config, state.best)
         result = experiment.run(controller_for(behaviour_key(tree, handle.config.gp.typing)), seed)
         path_plot(experiment.maze, result, handle.folder.path / "best-path.png")

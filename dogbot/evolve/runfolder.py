@@ -90,6 +90,8 @@ class RunFolder:
             write_json(self.path / "hall_of_fame.json", hall_record([self.record(e, config, maze) for e in state.hall_of_fame]))
 
     def record(self, entry: dict[str, Any], config: ExperimentConfig, maze: Maze) -> dict[str, Any]:
+        if config.family is not None:
+            return self._family_record(entry, config)
         record = program_record(
             tokens=entry["program"],
             text=entry["text"],
@@ -102,11 +104,19 @@ class RunFolder:
             maze_sha256=maze.sha256,
             maze_file=maze_copies(config)[0],
         )
-        if "confirmation" in entry:
-            record["confirmation"] = entry["confirmation"]
-        if "validation" in entry:
-            record["validation"] = entry["validation"]
-        return record
+        return _with_checks(record, entry)
+
+    def _family_record(self, entry: dict[str, Any], config: ExperimentConfig) -> dict[str, Any]:
+        """A maze family's record: its config stands for the mazes of the entry's generation
+        (maze.drawn), so that replay and validation rebuild them from the record alone."""
+        assert config.family is not None
+        drawn = config.with_drawn(entry["mazes"])
+        record = program_record(
+            tokens=entry["program"], text=entry["text"], typing=config.gp.typing, evaluation=entry["evaluation"],
+            generation=entry["generation"], config=drawn, maze_name="", maze_sha256="", maze_file="",
+        )
+        record["maze"] = {"family": config.family.describe(), "seeds": list(entry["mazes"])}
+        return _with_checks(record, entry)
 
     def write_log(self, log: list[dict[str, Any]]) -> None:
         buffer = io.StringIO()
@@ -124,6 +134,14 @@ class RunFolder:
         """config.yaml as written (maze paths as stored, relative to the folder), validated:
         a damaged or hand-edited file is one line with its key path."""
         return parse_config(read_yaml(self.config_file)[0], self.config_file)
+
+
+def _with_checks(record: dict[str, Any], entry: dict[str, Any]) -> dict[str, Any]:
+    """The entry's confirmation and validation blocks, when it has them."""
+    for block in ("confirmation", "validation"):
+        if block in entry:
+            record[block] = entry[block]
+    return record
 
 
 def maze_copies(config: ExperimentConfig) -> list[str]:

@@ -123,7 +123,7 @@ class ScriptedEvaluator:
         self.outcomes, self.trial_of = outcomes, {seed: i for i, seed in enumerate(seeds)}
         self.asked: dict[str, int] = dict.fromkeys(outcomes, 0)
 
-    def evaluate(self, keys, seeds):
+    def evaluate(self, keys, seeds, experiment=None):
         results = []
         for key in keys:
             self.asked[key] += len(seeds)

@@ -1,0 +1,200 @@
+"""A maze family's draws: the training mazes of each generation, the test mazes, and which
+layouts the family keeps.
+
+Training (common random numbers, as the noise seeds are): generation g of a run
+evaluates every program in the same ``maze.per_generation`` mazes, drawn afresh
+from ``maze.train`` by a generator seeded with (run seed, generation) alone, so
+the draw is the same for any number of workers and after a resume, and no
+program can learn one maze by heart.
+
+Testing: validation runs in the test range's seeds in order, the first
+``evolution.validation.mazes`` that the family keeps, so every program of every
+run is measured in the same unseen mazes.
+
+Solvability. The robot drifts right (FORW: a ~1 m arc), and a reactive
+program has one action for each set of touches, so some layouts no reactive
+program solves: a U-turn round the free end of a thin wall, say, where the
+drift arc swings wide past the branch. Rules on the geometry would have to
+know the gait, and the gait is about to change (LEFT, RIGHT and BACK from the
+MuJoCo twin), so a family instead may keep only the layouts that one of the
+hand-written reference programs (dogbot.evolve.reference) solves: ``solvable``
+asks that one of its ``programs`` reach the goal in at least ``min_rate`` of
+``trials`` probe episodes. That is a *selection* of the generator's layouts,
+made with the config's own robot and episode settings: it leaves out layouts
+that may be solvable by a program the references do not know, and it favours
+the reference programs, which pass every kept maze at least at ``min_rate`` by
+construction (so a comparison with them on a selected family is tilted their
+way). Without ``solvable`` every layout is kept. ``rejection`` measures the
+share rejected (benchmarks/bench_solvable.py).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+import numpy as np
+
+from dogbot.config import ExperimentConfig
+from dogbot.errors import ConfigError
+from dogbot.evolve.reference import NAMED_PROGRAMS, program_key
+from dogbot.experiment import Experiment, episode_seed
+from dogbot.gp.controller import controller_for
+from dogbot.maze.family import MazeFamily
+
+MAZE_STREAM = 5  # the SeedSequence stream of the training draws
+PROBE_STREAM = 6  # episode_seed stream of the solvability probes
+DRAWS_PER_MAZE = 200  # candidates drawn per maze wanted before giving up on a family
+
+
+def _family(config: ExperimentConfig) -> MazeFamily:
+    family = config.family
+    if family is None:
+        raise ValueError("not a maze family config")
+    return family
+
+
+def _probe_settings(config: ExperimentConfig) -> str:
+    """What a layout's verdict depends on: the generator, the filter, the robot and the episode."""
+    family = _family(config)
+    return json.dumps({"family": family.model_dump(mode="json", exclude={"train", "test", "per_generation", "drawn"}),
+                       "robot": config.robot.model_dump(mode="json"), "episode": config.episode.model_dump(mode="json")},
+                      sort_keys=True)
+
+
+@dataclass(frozen=True)
+class Verdict:
+    seed: int
+    kept: bool
+    rates: dict[str, float]  # reference program -> its share of goals over the probes it ran
+    episodes: int
+
+
+def probe(config: ExperimentConfig, seed: int) -> Verdict:
+    """Run the ``solvable`` filter on maze ``seed``: each reference program in turn, each
+    stopping as soon as it has passed or cannot pass any more."""
+    family = _family(config)
+    spec = family.solvable
+    if spec is None:
+        return Verdict(seed, True, {}, 0)
+    experiment = Experiment.from_config(config.with_drawn([seed]))
+    need = math.ceil(spec.min_rate * spec.trials - 1e-9)
+    rates, episodes = {}, 0
+    for name in spec.programs:
+        controller = controller_for(program_key(NAMED_PROGRAMS[name]))
+        successes = failures = 0
+        while successes < need and failures <= spec.trials - need:
+            result = experiment.run(controller, episode_seed(seed, 0, successes + failures, PROBE_STREAM), record=False)
+            successes += result.is_goal
+            failures += not result.is_goal
+        episodes += successes + failures
+        rates[name] = successes / (successes + failures)
+        if successes >= need:
+            return Verdict(seed, True, rates, episodes)
+    return Verdict(seed, False, rates, episodes)
+
+
+_KEPT: dict[tuple[str, int], bool] = {}
+_KEPT_MAX = 100_000  # verdicts remembered per process
+
+
+def kept(config: ExperimentConfig, seed: int) -> bool:
+    """Does the family keep maze ``seed``? (Remembered: draws come back in every process.)"""
+    if _family(config).solvable is None:
+        return True
+    key = (_probe_settings(config), seed)
+    if key not in _KEPT:
+        if len(_KEPT) >= _KEPT_MAX:
+            _KEPT.clear()
+        _KEPT[key] = probe(config, seed).kept
+    return _KEPT[key]
+
+
+def _give_up(config: ExperimentConfig, found: int, wanted: int, tried: int, key: str) -> ConfigError:
+    return ConfigError(f"the family keeps only {found} of {tried} layouts tried, {wanted} are needed: "
+                       "widen the range or relax maze.solvable", key=key)
+
+
+def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
+    """The training mazes of ``generation``: distinct seeds of maze.train, in draw order."""
+    family = _family(config)
+    first, last = family.train
+    rng = np.random.default_rng(np.random.SeedSequence([config.seed, MAZE_STREAM, generation]))
+    chosen: list[int] = []
+    tried = 0
+    while len(chosen) < family.per_generation:
+        if tried >= DRAWS_PER_MAZE * family.per_generation:
+            raise _give_up(config, len(chosen), family.per_generation, tried, "maze.train")
+        seed = int(rng.integers(first, last, endpoint=True))
+        tried += 1
+        if seed not in chosen and kept(config, seed):
+            chosen.append(seed)
+    return chosen
+
+
+def test_seeds(config: ExperimentConfig, count: int) -> list[int]:
+    """The first ``count`` seeds of maze.test that the family keeps."""
+    first, last = _family(config).test
+    chosen: list[int] = []
+    seed = first
+    while len(chosen) < count:
+        if seed > last or seed - first >= DRAWS_PER_MAZE * count:
+            raise _give_up(config, len(chosen), count, seed - first, "maze.test")
+        if kept(config, seed):
+            chosen.append(seed)
+        seed += 1
+    return chosen
+
+
+def generation_experiment(experiment: Experiment, generation: int) -> Experiment:
+    """The experiment generation ``generation`` is evaluated in: for a family its draw,
+    else ``experiment`` itself."""
+    if experiment.config.family is None:
+        return experiment
+    return Experiment.from_config(experiment.config.with_drawn(generation_seeds(experiment.config, generation)))
+
+
+def run_experiment(config: ExperimentConfig, source: str | None = None) -> Experiment:
+    """The experiment a run is made for: its mazes, or for a family generation 0's draw
+    (each generation then draws its own: ``generation_experiment``)."""
+    if config.family is None:
+        return Experiment.from_config(config, source)
+    try:
+        seeds = generation_seeds(config, 0)
+    except ConfigError as error:
+        raise ConfigError(error.message, source=source, key=error.key) from None
+    return Experiment.from_config(config.with_drawn(seeds))
+
+
+def entry_experiment(config: ExperimentConfig, entry: dict[str, Any]) -> Experiment:
+    """The experiment a stored entry's trials ran in (a family: the mazes of its generation)."""
+    if config.family is None:
+        return Experiment.from_config(config)
+    return Experiment.from_config(config.with_drawn(entry["mazes"]))
+
+
+def test_experiments(config: ExperimentConfig, count: int) -> list[Experiment]:
+    """One single-maze experiment per test maze (validation reports each maze)."""
+    return Experiment.from_config(config.with_drawn(test_seeds(config, count))).per_maze()
+
+
+@dataclass(frozen=True)
+class Rejection:
+    """Of ``tried`` layouts, those the family's ``solvable`` filter rejects."""
+
+    verdicts: tuple[Verdict, ...]
+
+    @property
+    def rejected(self) -> int:
+        return sum(not v.kept for v in self.verdicts)
+
+    @property
+    def share(self) -> float:
+        return self.rejected / len(self.verdicts)
+
+
+def rejection(config: ExperimentConfig, seeds: Sequence[int]) -> Rejection:
+    """The filter's verdict on each of ``seeds`` (the measurement of the rejected share)."""
+    return Rejection(tuple(probe(config, seed) for seed in seeds))

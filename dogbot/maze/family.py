@@ -1,0 +1,134 @@
+"""A maze family: the generator's settings and disjoint seed ranges to train and test on.
+
+In a config, ``maze:`` may be a family instead of a file::
+
+    maze:
+      cols: [3, 4]          # cells across: a number, or [min, max] drawn per maze
+      rows: [3, 4]
+      cell: 70              # cm (dogbot maze generate's options, same defaults)
+      train: [0, 999999]    # the seeds evolution draws its mazes from (inclusive)
+      test: [1000000, 1099999]   # the seeds validation runs in: never trained on
+      per_generation: 4     # mazes per generation, shared by every program
+      solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
+
+Maze ``s`` of a family is ``dogbot maze generate --seed s`` with its columns and
+rows drawn (when given as ranges) from a generator of their own seeded by
+``s``, so one seed is one maze whatever else the config says. ``solvable``
+keeps only the layouts some reference program solves, which is a selection
+(dogbot.evolve.family says how, and why).
+
+``drawn`` is set by dogbot, not by hand: the seeds of the mazes a config stands
+for right now (one generation's draw, or one test maze).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Annotated, Any, Literal
+
+import numpy as np
+from pydantic import BeforeValidator, Field, ValidationInfo, field_validator, model_validator
+from pydantic_core import PydanticCustomError
+
+from dogbot.limits import MAX_TRIALS
+from dogbot.maze.generate import DEFAULT_CELL, DEFAULT_FILLET, DEFAULT_GOAL_RADIUS, MazeParameters, generate
+from dogbot.maze.loader import check_maze
+from dogbot.maze.model import Maze
+from dogbot.validation import Schema, describe
+
+MAX_SEED = 2**63 - 1
+SIZE_STREAM = 0x51E  # keeps the size draw apart from the layout's own generator of the same seed
+REFERENCE_NAMES = ("wall_follower", "left_on_contact")
+"""The reference programs a ``solvable`` filter may name (dogbot.evolve.reference)."""
+
+Seed = Annotated[int, Field(ge=0, le=MAX_SEED)]
+
+
+def _pair(what: str, allow_single: bool) -> Any:
+    """A before-validator for ``[first, last]`` (or a lone number, meaning [n, n])."""
+
+    def check(value: Any) -> Any:
+        if allow_single and type(value) is int:
+            return (value, value)
+        if not isinstance(value, (list, tuple)) or len(value) != 2:
+            expected = f"a {what} or [min, max]" if allow_single else f"[first, last] {what}s"
+            raise PydanticCustomError("pair", f"expected {expected}, got {{got}}", {"got": describe(value)})
+        return tuple(value)
+
+    return BeforeValidator(check)
+
+
+SizeRange = Annotated[tuple[Annotated[int, Field(ge=1, le=20)], Annotated[int, Field(ge=1, le=20)]], _pair("number of cells", True)]
+SeedRange = Annotated[tuple[Seed, Seed], _pair("seed", False)]
+
+
+class SolvableSpec(Schema):
+    """Keep a layout only when one of ``programs`` reaches the goal in at least ``min_rate``
+    of ``trials`` probe episodes there (a selection of the generator's layouts)."""
+
+    programs: Annotated[list[Literal["wall_follower", "left_on_contact"]], Field(min_length=1)] = list(REFERENCE_NAMES)
+    trials: int = Field(4, ge=1, le=MAX_TRIALS)
+    min_rate: float = Field(0.5, gt=0, le=1)
+
+
+class MazeFamily(Schema):
+    cols: SizeRange = (4, 4)
+    rows: SizeRange = (4, 4)
+    cell: float = Field(DEFAULT_CELL, gt=0, le=500)
+    fillet: float = Field(DEFAULT_FILLET, ge=0)
+    goal_radius: float = Field(DEFAULT_GOAL_RADIUS, gt=0)
+    train: SeedRange
+    test: SeedRange
+    per_generation: int = Field(4, ge=1, le=100)
+    solvable: SolvableSpec | None = None
+    drawn: list[Seed] = []
+
+    @field_validator("cols", "rows", "train", "test")
+    @classmethod
+    def _ordered(cls, value: tuple[int, int]) -> tuple[int, int]:
+        if value[0] > value[1]:
+            raise ValueError(f"[{value[0]}, {value[1]}]: the first is larger than the last")
+        return value
+
+    @field_validator("test")
+    @classmethod
+    def _disjoint(cls, test: tuple[int, int], info: ValidationInfo) -> tuple[int, int]:
+        train = info.data.get("train")
+        if train is not None and test[0] <= train[1] and train[0] <= test[1]:
+            raise ValueError(f"seeds {test[0]}-{test[1]} overlap maze.train ({train[0]}-{train[1]}): "
+                             "a test maze must never be trained on")
+        return test
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "MazeFamily":
+        if self.train[1] - self.train[0] + 1 < self.per_generation:
+            raise ValueError(f"per_generation: {self.per_generation} mazes per generation, but train holds "
+                             f"{self.train[1] - self.train[0] + 1} seeds")
+        for option, problem in MazeParameters(0, self.cols[1], self.rows[1], self.cell, self.fillet,
+                                              self.goal_radius).problems():
+            raise ValueError(f"{option}: {problem}")
+        return self
+
+    def parameters(self, seed: int) -> MazeParameters:
+        """Maze ``seed``'s generator options: its size drawn from the seed when given as a range."""
+        rng = np.random.default_rng([SIZE_STREAM, seed])
+        cols = int(rng.integers(self.cols[0], self.cols[1] + 1))
+        rows = int(rng.integers(self.rows[0], self.rows[1] + 1))
+        return MazeParameters(seed, cols, rows, self.cell, self.fillet, self.goal_radius)
+
+    def maze(self, seed: int) -> Maze:
+        """Maze ``seed`` of this family, checked as the loader checks a file."""
+        return checked_maze(self.parameters(seed))
+
+    def describe(self) -> str:
+        span = lambda pair: str(pair[0]) if pair[0] == pair[1] else f"{pair[0]}-{pair[1]}"  # noqa: E731
+        return f"generated perfect mazes, {span(self.cols)} x {span(self.rows)} cells of {self.cell:g} cm"
+
+
+@lru_cache(maxsize=512)
+def checked_maze(parameters: MazeParameters) -> Maze:
+    """The generated maze, through the loader's geometric checks (cached: a family's
+    mazes come back every generation in validation and in the workers)."""
+    maze = generate(parameters).maze(source=f"generated maze (seed {parameters.seed})")
+    check_maze(maze, source=maze.source)
+    return maze
