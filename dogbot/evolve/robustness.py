@@ -6,7 +6,8 @@ candidate also passes ``evolution.validation`` on fresh seeds. Candidates are
 screened best first; each distinct behaviour at most once per run, its verdict
 kept in the checkpoint (``RunState.validated``) so that a resumed run makes the
 same decisions. When the run ends, the best program and every hall-of-fame
-entry get a full ``validation`` block.
+entry get a full ``validation`` block. A maze family's share of test mazes
+(``min_mazes``, None for mazes from files: every maze must pass) goes with it.
 """
 
 from __future__ import annotations
@@ -31,9 +32,10 @@ def key_from_json(data: Sequence[Any]) -> tuple[str, tuple[str, ...]]:
 
 
 class StoppingRule:
-    def __init__(self, experiments: Sequence[Experiment], settings: ValidationConfig):
+    def __init__(self, experiments: Sequence[Experiment], settings: ValidationConfig, min_mazes: float | None = None):
         self.experiments = list(experiments)
         self.settings = settings
+        self.min_mazes = min_mazes
 
     @staticmethod
     def screened(state: RunState) -> set[tuple[str, tuple[str, ...]]]:
@@ -43,8 +45,9 @@ class StoppingRule:
     def screen(self, state: RunState, key: Hashable, generation: int) -> dict[str, Any] | None:
         """Screen a new candidate and remember the verdict; its validation block when it passes."""
         settings = self.settings
-        result, episodes = screen(self.experiments, key, settings.trials, settings.min_rate, seed=DEFAULT_VALIDATION_SEED)
-        block = result.to_json(settings.min_rate) if result is not None else None
+        result, episodes = screen(self.experiments, key, settings.trials, settings.min_rate, seed=DEFAULT_VALIDATION_SEED,
+                                  min_mazes=1.0 if self.min_mazes is None else self.min_mazes)
+        block = result.to_json(settings.min_rate, self.min_mazes) if result is not None else None
         state.validated.append(
             {"key": key_json(key), "generation": generation, "passed": block is not None, "episodes": episodes,  # type: ignore[arg-type]
              "validation": block}
@@ -58,6 +61,7 @@ def validate_records(
     settings: ValidationConfig,
     key_of: Callable[[list[str]], Hashable],
     workers: int = 1,
+    min_mazes: float | None = None,
 ) -> bool:
     """Give the best program and every hall-of-fame entry its ``validation`` block
     (reusing a full block the stopping rule already has). Returns whether any entry changed."""
@@ -72,7 +76,7 @@ def validate_records(
     missing = list(dict.fromkeys(k for k in keys if tuple(key_json(k)) not in known))  # type: ignore[arg-type]
     results = validate_all(experiments, missing, settings.trials, seed=DEFAULT_VALIDATION_SEED, workers=workers)
     for key, result in zip(missing, results):
-        known[tuple(key_json(key))] = result.to_json(settings.min_rate)  # type: ignore[arg-type]
+        known[tuple(key_json(key))] = result.to_json(settings.min_rate, min_mazes)  # type: ignore[arg-type]
     for entry, key in zip(entries, keys):
         entry["validation"] = known[tuple(key_json(key))]  # type: ignore[arg-type]
     return True

@@ -5,6 +5,8 @@ By default it runs the record's own maze and gait on the run's
 reproduces the record's ``validation`` block. ``--maze`` runs it in other
 mazes, ``--set`` under a changed config (a gait the program was not evolved
 with: the simulator-to-robot error), ``--out`` draws the fan of its paths.
+``--family CONFIG`` runs it in that maze family's unseen test mazes
+(dogbot.evolve.validate_family); a program evolved on a family gets its own.
 """
 
 from __future__ import annotations
@@ -14,6 +16,9 @@ from pathlib import Path
 from typing import Any
 
 from dogbot.config import parse_settings, with_overrides
+from dogbot.errors import UsageError
+from dogbot.evolve.family import test_experiments
+from dogbot.evolve.validate_family import family_config, family_lines, same_as_record
 from dogbot.evolve.validation import Counts, ValidationResult, validate
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key
@@ -31,14 +36,26 @@ def validate_command(
     settings: Sequence[str] = (),
     out: str | None = None,
     workers: int | None = None,
+    family: str | None = None,
+    test_mazes: int | None = None,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
+    if family is not None and mazes:
+        raise UsageError("--maze and --family both choose the mazes; give one", source="--family")
     loaded = load_program(spec)
     if loaded.note:
         echo(loaded.note)
     overrides = parse_settings(settings)
-    config = with_overrides(loaded.config, overrides, "--set") if overrides else loaded.config
-    if mazes:
+    config = loaded.config
+    if family is not None or config.family is not None:
+        config = family_config(config, family)
+    config = with_overrides(config, overrides, "--set") if overrides else config
+    if config.family is not None:
+        n_mazes = test_mazes or config.evolution.validation.mazes
+        experiments = test_experiments(config, n_mazes)
+    elif test_mazes is not None:
+        raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")
+    elif mazes:
         # Another maze: the record's sha256 belongs to its own maze.
         configs = [config.model_copy(update={"maze": str(Path(m)), "maze_sha256": None}) for m in mazes]
         experiments = [Experiment.from_config(c, source=m) for c, m in zip(configs, mazes)]
@@ -49,14 +66,22 @@ def validate_command(
     n = trials or settings_.trials
     key = behaviour_key(loaded.tree, loaded.record["typing"])
     changed = ", ".join(f"{k}={v}" for k, v in overrides.items())
-    echo(f"validating {loaded.source}: {n} fresh episodes per maze" + (f", with {changed}" if changed else ""))
+    where = f" in {len(experiments)} test mazes ({config.family.describe()})" if config.family else ""
+    echo(f"validating {loaded.source}: {n} fresh episodes per maze{where}" + (f", with {changed}" if changed else ""))
     with deferred_interrupts():
         result = validate(experiments, key, n, workers=workers or config.evaluation.workers or 1,
                           trajectories=out is not None)
-    for line in report_lines(result, settings_.min_rate):
-        echo(line)
     stored = loaded.record.get("validation")
-    if stored and not mazes and not overrides and stored.get("trials") == result.trials and stored.get("seed") == result.seed:
+    if config.family is not None:
+        for line in family_lines(result, settings_.min_rate, settings_.min_mazes, _row):
+            echo(line)
+        verdict = same_as_record(stored, result, settings_.min_rate) if family is None and not overrides else None
+        if verdict:
+            echo(verdict)
+    else:
+        for line in report_lines(result, settings_.min_rate):
+            echo(line)
+    if stored and not config.family and not mazes and not overrides and stored.get("trials") == result.trials and stored.get("seed") == result.seed:
         same = stored.get("successes") == result.successes
         echo(("reproduces" if same else "DIFFERS from") + f" the record's validation ({stored.get('successes')}/{stored['trials']})")
     if out is not None:

@@ -7,11 +7,17 @@ confirmation (stream 1) seeds are 32-bit values, validation seeds lie above
 2**32, so no episode can be shared. The seeds depend only on the validation
 seed and the trial number, so every program, every run and every number of
 workers sees the same episodes.
+
+A maze family is validated in many test mazes; there a program passes when it
+passes (``min_rate``) in at least ``min_mazes`` of them (``ValidationResult.passes``),
+and the block's ``family`` part says in how many it did, the mean rate over the
+mazes and the worst maze, with Wilson intervals.
 """
 
 from __future__ import annotations
 
 import json
+import math
 import statistics
 from collections.abc import Hashable, Sequence
 from concurrent.futures.process import BrokenProcessPool
@@ -126,18 +132,47 @@ class ValidationResult(Counts):
     mazes: tuple[MazeCounts, ...] = ()
     episodes: tuple[Episode, ...] = ()  # every episode, with paths when asked for
 
-    def passes(self, min_rate: float) -> bool:
-        """Robust enough: at least ``min_rate`` of the episodes reach the goal on every maze."""
-        return all(m.rate >= min_rate for m in self.mazes)
+    def passed_mazes(self, min_rate: float) -> int:
+        return sum(m.rate >= min_rate for m in self.mazes)
 
-    def to_json(self, min_rate: float | None = None) -> dict[str, Any]:
-        """The ``validation`` block of a program record; with ``min_rate`` it also says whether it passed."""
+    def passes(self, min_rate: float, min_mazes: float = 1.0) -> bool:
+        """Robust enough: at least ``min_rate`` of the episodes reach the goal on every maze,
+        or on at least the share ``min_mazes`` of them."""
+        return self.passed_mazes(min_rate) >= mazes_needed(len(self.mazes), min_mazes)
+
+    def worst(self) -> MazeCounts:
+        """The maze with the lowest rate (the first of equals)."""
+        return min(self.mazes, key=lambda m: m.rate)
+
+    def to_json(self, min_rate: float | None = None, min_mazes: float | None = None) -> dict[str, Any]:
+        """The ``validation`` block of a program record; with ``min_rate`` it also says whether it
+        passed, with ``min_mazes`` (a maze family) in what share of the mazes."""
         block = {"seed": self.seed, "stream": self.stream, **super().to_json()}
         block["mazes"] = [m.to_json() for m in self.mazes]
         if min_rate is not None:
             block["min_rate"] = min_rate
-            block["passed"] = self.passes(min_rate)
+            block["passed"] = self.passes(min_rate, 1.0 if min_mazes is None else min_mazes)
+            if min_mazes is not None:
+                block["family"] = self.family_json(min_rate, min_mazes)
         return block
+
+    def family_json(self, min_rate: float, min_mazes: float) -> dict[str, Any]:
+        passed, count = self.passed_mazes(min_rate), len(self.mazes)
+        worst = self.worst()
+        return {
+            "mazes": count,
+            "passed": passed,
+            "share": passed / count,
+            "interval": list(wilson_interval(passed, count)),
+            "min_mazes": min_mazes,
+            "mean_rate": statistics.fmean(m.rate for m in self.mazes),
+            "worst": {"name": worst.name, "rate": worst.rate, "interval": list(worst.interval)},
+        }
+
+
+def mazes_needed(count: int, share: float) -> int:
+    """The mazes a program must pass, out of ``count``, to pass in the share ``share``."""
+    return math.ceil(share * count - 1e-9)
 
 
 def summary(block: dict[str, Any]) -> str:
@@ -147,7 +182,14 @@ def summary(block: dict[str, Any]) -> str:
         f"reaches the goal in {block['successes']}/{block['trials']} fresh episodes "
         f"({block['rate']:.0%}, 95 % CI {low:.0%}-{high:.0%})"
     )
-    if "passed" in block:
+    family = block.get("family")
+    if family is not None:
+        low, high = family["interval"]
+        text += (f"; passes in {family['passed']}/{family['mazes']} test mazes ({family['share']:.0%}, "
+                 f"95 % CI {low:.0%}-{high:.0%}), worst {family['worst']['rate']:.0%}")
+        if "passed" in block:
+            text += ", passes" if block["passed"] else f", below the {family['min_mazes']:.0%} of mazes needed"
+    elif "passed" in block:
         text += ", passes" if block["passed"] else f", below the {block['min_rate']:.0%} needed"
     return text
 
@@ -216,16 +258,20 @@ def validate_all(
     """``validate`` for several programs at once, sharing one process pool."""
     _check(experiments, trials)
     seeds = [validation_seed(seed, t) for t in range(trials)]
-    tasks = [(key, m, s) for key in keys for m in range(len(experiments)) for s in seeds]
+    # Maze by maze, so that a worker builds few experiments (a family's test mazes are many).
+    order = [(i, m, s) for m in range(len(experiments)) for i in range(len(keys)) for s in seeds]
+    tasks = [(keys[i], m, s) for i, m, s in order]
     if workers <= 1 or len(tasks) < 2:
-        episodes = []
+        ran = []
         for task in tasks:
             check_interrupt()
-            episodes.append(_run(experiments[task[1]], task, trajectories))
+            ran.append(_run(experiments[task[1]], task, trajectories))
     else:
-        episodes = _run_in_pool(experiments, tasks, workers, trajectories)
-    per_key = len(experiments) * trials
-    return [_result(experiments, episodes[i * per_key : (i + 1) * per_key], seed, trajectories) for i in range(len(keys))]
+        ran = _run_in_pool(experiments, tasks, workers, trajectories)
+    per_key: list[list[Episode]] = [[] for _ in keys]
+    for (i, _, _), episode in zip(order, ran):
+        per_key[i].append(episode)
+    return [_result(experiments, episodes, seed, trajectories) for episodes in per_key]
 
 
 def screen(
@@ -235,13 +281,17 @@ def screen(
     min_rate: float,
     *,
     seed: int = DEFAULT_VALIDATION_SEED,
+    min_mazes: float = 1.0,
 ) -> tuple[ValidationResult | None, int]:
-    """``validate`` in this process, giving up as soon as some maze can no longer
-    reach ``min_rate``: most candidates fail within a few episodes. Returns the
-    full result when it passes (else None) and the episodes run."""
+    """``validate`` in this process, giving up on a maze as soon as it can no longer
+    reach ``min_rate``, and on the program as soon as too many mazes have failed to
+    leave ``min_mazes`` of them: most candidates fail within a few episodes. Returns
+    the full result when it passes (else None) and the episodes run."""
     _check(experiments, trials)
     seeds = [validation_seed(seed, t) for t in range(trials)]
+    spare = len(experiments) - mazes_needed(len(experiments), min_mazes)  # mazes it may fail
     episodes: list[Episode] = []
+    given_up: list[tuple[int, int]] = []  # (maze, episodes run there)
     for m, experiment in enumerate(experiments):
         successes = 0
         for t, s in enumerate(seeds):
@@ -251,9 +301,18 @@ def screen(
             successes += episode.stop_reason == "goal"
             # The best this maze can still do, computed as ``passes`` computes the rate.
             if (successes + trials - t - 1) / trials < min_rate:
-                return None, len(episodes)
+                spare -= 1
+                given_up.append((m, t + 1))
+                break
+        if spare < 0:
+            return None, len(episodes)
+    # It passes: run the rest of the mazes it failed, so that its block counts every
+    # episode, as ``validate`` would.
+    for m, done in given_up:
+        episodes += [_run(experiments[m], (key, m, s), False) for s in seeds[done:]]
     result = _result(experiments, episodes, seed, False)
-    return (result if result.passes(min_rate) else None), len(episodes)
+    assert result.passes(min_rate, min_mazes)
+    return result, len(episodes)
 
 
 def _run_in_pool(experiments: Sequence[Experiment], tasks: list[Task], workers: int, record: bool) -> list[Episode]:
