@@ -134,7 +134,7 @@ def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
     return chosen
 
 
-def test_seeds(config: ExperimentConfig, count: int) -> list[int]:
+def held_out_seeds(config: ExperimentConfig, count: int) -> list[int]:
     """The first ``count`` seeds of maze.test that the family keeps."""
     first, last = _family(config).test
     chosen: list[int] = []
@@ -175,9 +175,9 @@ def entry_experiment(config: ExperimentConfig, entry: dict[str, Any]) -> Experim
     return Experiment.from_config(config.with_drawn(entry["mazes"]))
 
 
-def test_experiments(config: ExperimentConfig, count: int) -> list[Experiment]:
+def held_out_experiments(config: ExperimentConfig, count: int) -> list[Experiment]:
     """One single-maze experiment per test maze (validation reports each maze)."""
-    return Experiment.from_config(config.with_drawn(test_seeds(config, count))).per_maze()
+    return Experiment.from_config(config.with_drawn(held_out_seeds(config, count))).per_maze()
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from deap import gp
 
 from dogbot.evolve.backends import Evaluator
 from dogbot.evolve.checkpoint import RunState
-from dogbot.evolve.family import generation_experiment, test_experiments
+from dogbot.evolve.family import generation_experiment, held_out_experiments
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.novelty import NoveltyArchive, novelty_order
 from dogbot.evolve.racing import evaluate_generation
@@ -76,7 +76,7 @@ class Evolution:
         family, its first ``evolution.validation.mazes`` test mazes (drawn once, when needed)."""
         if self._validation is None:
             if self.config.family is not None:
-                self._validation = test_experiments(self.config, self.config.evolution.validation.mazes)
+                self._validation = held_out_experiments(self.config, self.config.evolution.validation.mazes)
             else:
                 self._validation = self.experiment.per_maze()
         return self._validation

@@ -17,7 +17,7 @@ from typing import Any
 
 from dogbot.config import parse_settings, with_overrides
 from dogbot.errors import UsageError
-from dogbot.evolve.family import test_experiments
+from dogbot.evolve.family import held_out_experiments
 from dogbot.evolve.validate_family import family_config, family_lines, same_as_record
 from dogbot.evolve.validation import Counts, ValidationResult, validate
 from dogbot.experiment import Experiment
@@ -52,7 +52,7 @@ def validate_command(
     config = with_overrides(config, overrides, "--set") if overrides else config
     if config.family is not None:
         n_mazes = test_mazes or config.evolution.validation.mazes
-        experiments = test_experiments(config, n_mazes)
+        experiments = held_out_experiments(config, n_mazes)
     elif test_mazes is not None:
         raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")
     elif mazes:

@@ -41,3 +41,23 @@ def test_evolve_command_with_scheduler_matches_local(cluster, tmp_path):
     )
     assert local.exit_code == 0 and remote.exit_code == 0, remote.output
     assert log_rows(tmp_path / "d") == log_rows(tmp_path / "l")
+
+
+FAMILY = {"maze": {"cols": 3, "rows": 3, "train": [0, 999], "test": [1000, 1999], "per_generation": 2},
+          "episode": {"max_steps": 120, "steps_per_metre": 40}, "seed": 2}
+
+
+@pytest.mark.parametrize("mazes", ["family", "two files"])
+def test_dask_runs_a_family_and_a_multi_maze_config_as_the_local_pool(cluster, tmp_path, mazes):
+    import yaml
+
+    from .conftest import REPO
+
+    data = FAMILY if mazes == "family" else {"maze": [str(REPO / "mazes" / "maze1.yaml"), str(REPO / "mazes" / "maze2.yaml")]}
+    config = tmp_path / "c.yaml"
+    config.write_text(yaml.safe_dump({**data, "evolution": {"validation": {"trials": 3, "mazes": 2}}}))
+    advance(prepare(config, out=tmp_path / "local", overrides=SMALL), workers=1)
+    advance(prepare(config, out=tmp_path / "dask", overrides=SMALL), scheduler=cluster.scheduler_address)
+    assert log_rows(tmp_path / "dask") == log_rows(tmp_path / "local")
+    for name in ("best.json", "hall_of_fame.json"):
+        assert json.loads((tmp_path / "dask" / name).read_text()) == json.loads((tmp_path / "local" / name).read_text())

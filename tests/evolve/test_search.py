@@ -11,6 +11,7 @@ import pytest
 from dogbot.config import load_config
 from dogbot.errors import ConfigError
 from dogbot.evolve import checkpoint
+from dogbot.evolve.family import run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool
 from dogbot.evolve.racing import episode_bounds, evaluate_generation
@@ -29,7 +30,7 @@ def strip(log):
 
 
 def evolution_for(path):
-    experiment = Experiment.from_config(load_config(path))
+    experiment = run_experiment(load_config(path))  # a maze family's: generation 0's draw
     return Evolution(experiment, LocalPool(experiment, 1))
 
 

@@ -1,0 +1,158 @@
+"""Maze families: disjoint seed ranges, per-generation draws shared by every program,
+exact resumes, the same run for 1 and 2 workers, random search, and validate --family."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from dogbot.cli import main
+from dogbot.config import load_config
+from dogbot.errors import ConfigError
+from dogbot.evolve.family import generation_seeds, kept, probe, held_out_seeds
+from dogbot.evolve.loop import Evolution
+from dogbot.evolve.pool import LocalPool
+from dogbot.evolve.validate_command import validate_command
+from dogbot.experiment import Experiment
+
+from ..support.runs import best_record, log_rows, run
+from .test_search import assert_resumes_exactly
+
+FAMILY = {"cols": [3, 4], "rows": 3, "train": [0, 9999], "test": [10000, 19999], "per_generation": 2}
+SMALL = {
+    "seed": 4,
+    "maze": FAMILY,
+    "episode": {"max_steps": 150, "steps_per_metre": 40},
+    "gp": {"population": 14, "parents": 10, "offspring": 18, "elite": 2},
+    "evolution": {"generations": 3, "validation": {"trials": 3, "mazes": 3}},
+}
+
+
+def family_config(tmp_path, **sections) -> str:
+    data = json.loads(json.dumps(SMALL))
+    for key, value in sections.items():
+        data[key] = {**data.get(key, {}), **value} if isinstance(value, dict) else value
+    path = tmp_path / "family.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+@pytest.mark.parametrize(
+    "train, test, message",
+    [([0, 99], [50, 149], "maze.test: seeds 50-149 overlap maze.train (0-99)"),
+     ([100, 199], [0, 100], "maze.test: seeds 0-100 overlap maze.train (100-199)"),
+     ([0, 99], [99, 99], "maze.test: seeds 99-99 overlap maze.train (0-99)"),
+     ([5, 1], [10, 20], "maze.train: [5, 1]: the first is larger than the last")],
+)
+def test_overlapping_or_reversed_ranges_are_one_line_naming_the_key(tmp_path, train, test, message):
+    path = family_config(tmp_path, maze={**FAMILY, "train": train, "test": test})
+    with pytest.raises(ConfigError) as caught:
+        load_config(path)
+    assert str(caught.value).startswith(f"{path}: {message}") and "\n" not in str(caught.value)
+
+
+def test_draws_come_from_their_ranges_and_depend_on_seed_and_generation_only(tmp_path):
+    config = load_config(family_config(tmp_path))
+    first = generation_seeds(config, 0)
+    assert len(set(first)) == 2 and all(0 <= s <= 9999 for s in first)
+    assert generation_seeds(config, 0) == first != generation_seeds(config, 1)
+    other_gp = config.model_copy(update={"gp": config.gp.model_copy(update={"offspring": 30})})
+    assert generation_seeds(other_gp, 0) == first  # nothing but the run seed and the generation
+    assert generation_seeds(config.model_copy(update={"seed": 5}), 0) != first
+    assert held_out_seeds(config, 3) == [10000, 10001, 10002]  # no filter: the test range in order
+
+
+def test_every_program_of_a_generation_meets_the_same_mazes(tmp_path):
+    config = load_config(family_config(tmp_path))
+    experiment = Experiment.from_config(config.with_drawn(generation_seeds(config, 0)))
+    evolution = Evolution(experiment, LocalPool(experiment, 1))
+    state = evolution.initial_state()
+    evolution.step(state)
+    seen = {(t["maze"], t["seed"]) for e in state.hall_of_fame for t in e["evaluation"]["trials"]}
+    assert {m for m, _ in seen} == {0, 1}
+    assert all(e["mazes"] == generation_seeds(config, 0) for e in state.hall_of_fame)
+    second = evolution.generation_experiment(1)
+    assert [m.name for m in second.mazes] == [config.family.maze(s).name for s in generation_seeds(config, 1)]
+
+
+def test_a_family_run_is_the_same_for_1_and_2_workers_and_its_records_replay(tmp_path):
+    path = family_config(tmp_path)
+    run(path, tmp_path / "one", workers=1)
+    run(path, tmp_path / "two", workers=2)
+    assert log_rows(tmp_path / "one") == log_rows(tmp_path / "two")
+    record = best_record(tmp_path / "one")
+    assert record == best_record(tmp_path / "two")
+    assert record["maze"]["seeds"] == record["config"]["maze"]["drawn"] and len(record["maze"]["seeds"]) == 2
+    family = record["validation"]["family"]
+    assert family["mazes"] == 3 and [m["name"] for m in record["validation"]["mazes"]] == [
+        load_config(path).family.maze(s).name for s in (10000, 10001, 10002)]
+    replayed = CliRunner().invoke(main, ["replay", str(tmp_path / "one" / "best.json")])
+    assert replayed.exit_code == 0, replayed.output
+    assert "reproduces the stored episode fitness" in replayed.output
+
+
+@pytest.mark.parametrize("method", ["truncation", "random"])
+def test_family_and_random_search_resume_exactly(tmp_path, method):
+    path = family_config(tmp_path, selection={"method": method}, evolution={"stop_on_success": False})
+    whole = assert_resumes_exactly(path, tmp_path, generations=3, cut_at=1)
+    if method == "random":
+        # Fresh programs each generation: GP's budget, 18 offspring in 2 mazes, nothing bred.
+        assert [row["evaluations"] + row["cache_hits"] for row in whole.log][1:] == [36, 36]
+
+
+def test_random_search_draws_fresh_programs_and_keeps_the_best(tmp_path):
+    path = family_config(tmp_path, selection={"method": "random"}, evolution={"stop_on_success": False})
+    experiment = Experiment.from_config(load_config(path).with_drawn([1, 2]))
+    evolution = Evolution(experiment, LocalPool(experiment, 1))
+    state = evolution.initial_state()
+    populations = []
+    bests = []
+    for _ in range(3):
+        populations.append(state.population)
+        evolution.step(state)
+        bests.append(state.best["evaluation"]["fitness"])
+    assert bests == sorted(bests)  # the best so far never gets worse
+    assert populations[1] != populations[2]
+    assert not set(map(tuple, populations[1])) & set(map(tuple, populations[0][:2]))  # no elite carried over
+
+
+def test_validate_family_is_the_same_for_1_and_2_workers(tmp_path):
+    path = family_config(tmp_path)
+    run(path, tmp_path / "run", workers=1)
+    best = str(tmp_path / "run" / "best.json")
+    one, two = [], []
+    first = validate_command(best, trials=2, test_mazes=4, workers=1, echo=one.append)
+    second = validate_command(best, trials=2, test_mazes=4, workers=2, echo=two.append)
+    assert one == two and first.successes == second.successes
+    assert len(first.mazes) == 4
+    assert any(line.startswith("passes in ") and "test mazes" in line for line in one)
+    # Its own family by default, and another program's (file-maze) record under --family.
+    own = []
+    validate_command(best, echo=own.append)
+    assert own[-1].startswith("reproduces the record's validation (")
+
+
+def test_validate_family_takes_a_family_config_for_a_file_maze_program(tmp_path, small_config):
+    run(small_config, tmp_path / "maze1", workers=1)
+    lines = []
+    result = validate_command(str(tmp_path / "maze1" / "best.json"), family=str(family_config(tmp_path)), trials=2,
+                              test_mazes=2, echo=lines.append)
+    assert [m.name for m in result.mazes] == [load_config(family_config(tmp_path)).family.maze(s).name
+                                              for s in (10000, 10001)]
+    with pytest.raises(ConfigError, match="not a maze family config"):
+        validate_command(str(tmp_path / "maze1" / "best.json"), family=str(small_config), echo=lines.append)
+
+
+def test_solvable_filter_keeps_what_a_reference_program_solves(tmp_path):
+    path = family_config(tmp_path, maze={**FAMILY, "solvable": {"programs": ["wall_follower"], "trials": 2, "min_rate": 0.5}},
+                         episode={"max_steps": 400, "steps_per_metre": 80})
+    config = load_config(path)
+    verdicts = [probe(config, seed) for seed in range(10000, 10008)]
+    assert all(v.kept == (v.rates["wall_follower"] >= 0.5) for v in verdicts)
+    assert any(v.kept for v in verdicts)
+    chosen = held_out_seeds(config, 3)
+    assert chosen == [v.seed for v in verdicts if v.kept][:3]
+    assert all(kept(config, s) for s in generation_seeds(config, 0))
