@@ -82,6 +82,7 @@ def read_run(folder: Path) -> RunRecord:
 def fingerprint(record: RunRecord) -> str:
     """What makes runs comparable: the resolved config without its seed, its maze path and
     its evaluation section (backend and workers do not change results). The maze's sha256
-    stays in: another maze is another group."""
-    rest = {k: v for k, v in record.config.to_dict().items() if k not in ("seed", "maze", "evaluation")}
+    stays in: another maze is another group; so does a maze family, which has no files."""
+    dropped = ("seed", "evaluation") if record.config.family is not None else ("seed", "maze", "evaluation")
+    rest = {k: v for k, v in record.config.to_dict().items() if k not in dropped}
     return json.dumps(rest, sort_keys=True, default=str)

@@ -31,7 +31,7 @@ from dogbot.words import count
 
 HEADER = ("config", "runs", "solved", "success rate (95 % CI)", "median generations to success",
           "median episodes to success", "E (z = 99 %)", "median best fitness", "passes validation",
-          "median validation rate")
+          "median validation rate", "search", "median test mazes passed")
 
 
 def build_report(directories: Sequence[str], out: str | Path = "report.md",
@@ -91,8 +91,9 @@ def table_cells(row: Row) -> list[str]:
     runs = f"{row.runs}" + (f" (+{row.unfinished} unfinished)" if row.unfinished else "")
     robust = f"{row.robust}/{row.validated}" if row.validated else dash
     median_rate = dash if row.median_validation_rate is None else f"{row.median_validation_rate:.0%}"
+    share = dash if row.median_maze_share is None else f"{row.median_maze_share:.0%}"
     return [row.config, runs, str(row.solved), rate, _number(row.median_generations), _number(row.median_episodes),
-            effort, _number(row.median_best), robust, median_rate]
+            effort, _number(row.median_best), robust, median_rate, row.search, share]
 
 
 def _finish_hint(unfinished: Sequence[RunRecord]) -> str:
@@ -126,7 +127,11 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "(evolution.stop_on_success and evolution.validation), so runs without it never count as solved. "
               "Passes validation: runs whose best program reaches the goal in at least evolution.validation.min_rate "
               "of its validation episodes, out of the runs whose best program was validated; median validation rate: "
-              "over those best programs. Runs from before validation are flagged below and counted in neither.", ""]
+              "over those best programs. Runs from before validation are flagged below and counted in neither. "
+              "Search: GP, or random search (selection.method: random: fresh random programs every generation, the "
+              "same evaluation budget), the yardstick a GP config is read against. Median test mazes passed: for a "
+              "maze family, the share of its unseen test mazes in which the best program passes validation "
+              "(evolution.validation.mazes, min_rate), median over the runs.", ""]
     for group, row in zip(groups, rows):
         lines += [f"## {group.label}", "",
                   f"population {row.population}, offspring {row.offspring}, {row.generations} generations; "

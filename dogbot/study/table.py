@@ -67,6 +67,8 @@ class Row:
     robust: int = 0  # runs whose best program passes validation
     validated: int = 0  # runs whose best program was validated (the others predate validation)
     median_validation_rate: float | None = None  # over the validated runs' best programs
+    search: str = "GP"  # or "random search" (selection.method: random), the yardstick
+    median_maze_share: float | None = None  # a maze family: the share of test mazes passed, median over runs
 
     def to_csv(self) -> dict[str, Any]:
         effort = self.effort
@@ -81,6 +83,7 @@ class Row:
             "population": self.population, "offspring": self.offspring, "generations": self.generations,
             "passes_validation": self.robust, "validated": self.validated,
             "median_validation_rate": self.median_validation_rate,
+            "search": self.search, "median_test_maze_share": self.median_maze_share,
         }
 
 
@@ -123,6 +126,7 @@ def _flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 def summarise(group: Group, z: float = 0.99) -> Row:
     runs, solved = group.runs, group.solved
     first = group.first
+    shares = [r.validation["family"]["share"] for r in group.validated if "family" in r.validation]  # type: ignore[index, operator]
     solved_at = [r.solved_generation for r in runs]
     rate = ci = None
     if runs:
@@ -147,6 +151,8 @@ def summarise(group: Group, z: float = 0.99) -> Row:
         validated=len(group.validated),
         median_validation_rate=statistics.median(r.validation["rate"] for r in group.validated)  # type: ignore[index]
         if group.validated else None,
+        search="random search" if first.config.selection.method == "random" else "GP",
+        median_maze_share=statistics.median(shares) if shares else None,
     )
 
 

@@ -156,3 +156,23 @@ def test_solvable_filter_keeps_what_a_reference_program_solves(tmp_path):
     chosen = held_out_seeds(config, 3)
     assert chosen == [v.seed for v in verdicts if v.kept][:3]
     assert all(kept(config, s) for s in generation_seeds(config, 0))
+
+
+def test_report_puts_gp_and_random_search_side_by_side(tmp_path):
+    path = family_config(tmp_path)
+    run(path, tmp_path / "runs" / "gp", workers=1)
+    run(path, tmp_path / "runs" / "random", workers=1, overrides={"selection.method": "random"})
+    out = tmp_path / "report.md"
+    result = CliRunner().invoke(main, ["report", str(tmp_path / "runs"), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    import csv
+
+    rows = {row["config"]: row for row in csv.DictReader(open(out.with_suffix(".csv")))}
+    gp, rs = rows['family [selection.method="truncation"]'], rows['family [selection.method="random"]']
+    assert (gp["search"], rs["search"]) == ("GP", "random search")
+    for row, folder in ((gp, "gp"), (rs, "random")):
+        share = best_record(tmp_path / "runs" / folder)["validation"]["family"]["share"]
+        assert float(row["median_test_maze_share"]) == pytest.approx(share)
+    lines = out.read_text().splitlines()
+    assert [i for i, line in enumerate(lines) if line.startswith("| family [")] == [
+        i for i, line in enumerate(lines) if "| GP |" in line or "| random search |" in line]
