@@ -1,0 +1,47 @@
+# A generalist: one program for mazes it has never seen (issue 18). Every
+# generation evaluates every program in 3 perfect mazes drawn afresh from the
+# train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 3
+# for all programs; validation runs in the first 20 test mazes, which no run
+# ever trains on, and passes when the program reaches the goal in 90 % of 10
+# fresh episodes in at least 90 % of them (dogbot validate BEST --family).
+#
+# FIRST GUESS: these settings are not tuned yet. The gait that decides which
+# layouts a reactive program can solve changes with the MuJoCo twin (LEFT,
+# RIGHT and BACK), so the search settings, the step budget and the solvable
+# filter are to be measured again after it (benchmarks/bench_mazes.py,
+# benchmarks/bench_generalist.py) before the 20-seed figures are taken.
+#
+# Step limit: 100 steps per metre of the maze's shortest path, at most 800:
+# the right-wall follower needs a median of 31 and up to ~100 per metre in
+# 90 % of its successful episodes (it walks the dead ends the shortest path
+# skips). Solvable: only layouts the wall follower or left-on-contact solve in
+# 2 of 4 probe episodes are kept, which is a selection (docs/maze-format.md,
+# "Maze families").
+name: generalist
+seed: 1
+maze:
+  cols: [3, 4]
+  rows: [3, 4]
+  cell: 70
+  train: [0, 999999]
+  test: [1000000, 1999999]
+  per_generation: 3
+  solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
+episode:
+  max_steps: 800
+  steps_per_metre: 100
+fitness:
+  distance_metric: geodesic
+gp:
+  population: 200
+  parents: 100
+  offspring: 200
+  elite: 10
+evolution:
+  generations: 30
+  trials: 1
+  goal_trials: 3
+  race: true
+  validation: {trials: 10, mazes: 20, min_rate: 0.9, min_mazes: 0.9}
+selection:
+  rank: success
