@@ -15,7 +15,10 @@ A program record (``best.json``, or one entry of ``hall_of_fame.json``)::
                     ``episode_fitness``: replaying with that seed gives exactly it
     trials          every trial: seed, fitness, terms
     generation      the generation it was evaluated in; run_seed the run's seed
-    maze            name, sha256 and file (relative to the record's folder)
+    maze            name, sha256 and file (relative to the record's folder); for a
+                    maze family: ``family`` (what it generates) and ``seeds``, the
+                    mazes of the record's generation, which ``config.maze.drawn``
+                    also holds, so replay and validation rebuild them
     config          the resolved experiment config (robot/gait, episode, fitness, gp)
     validation      how robust it is (dogbot.evolve.validation): trials, successes,
                     rate, interval (Wilson 95 %), seed and stream of the fresh

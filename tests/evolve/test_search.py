@@ -88,8 +88,8 @@ def test_lexicase_picks_the_best_on_some_case_and_leaves_global_random_alone():
 
 @pytest.mark.parametrize(
     "selection",
-    [{"method": "truncation", "rank": "success"}, {"method": "lexicase", "rank": "success"}],
-    ids=["truncation-success", "lexicase"],
+    [{"method": "truncation", "rank": "success"}, {"method": "lexicase", "rank": "success"}, {"method": "random"}],
+    ids=["truncation-success", "lexicase", "random"],
 )
 def test_selection_methods_resume_exactly(tmp_path, selection):
     path = write_config(tmp_path, selection=selection, evolution__trials=2, evolution__stop_on_success=False)
