@@ -77,7 +77,9 @@ class RunFolder:
     def write_config(self, config: ExperimentConfig) -> None:
         """config.yaml: the run's resolved config (its mazes: the copies beside it)."""
         stored = config.with_mazes(maze_copies(config))
-        header = "# Resolved by dogbot evolve: every default filled in; the maze is the copy beside this file.\n"
+        where = ("the mazes are generated from maze: (a family)" if config.family is not None
+                 else "the maze is the copy beside this file")
+        header = f"# Resolved by dogbot evolve: every default filled in; {where}.\n"
         write_text(self.config_file, header + yaml.safe_dump(stored.to_dict(), sort_keys=False))
 
     def save(self, state: RunState, config: ExperimentConfig, maze: Maze) -> None:
