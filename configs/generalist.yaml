@@ -11,11 +11,14 @@
 # filter are to be measured again after it (benchmarks/bench_mazes.py,
 # benchmarks/bench_generalist.py) before the 20-seed figures are taken.
 #
-# Step limit: 100 steps per metre of the maze's shortest path, at most 800:
-# the right-wall follower needs a median of 31 and up to ~100 per metre in
-# 90 % of its successful episodes (it walks the dead ends the shortest path
-# skips). Solvable: only layouts the wall follower or left-on-contact solve in
-# 2 of 4 probe episodes are kept, which is a selection (docs/maze-format.md,
+# Step limit: 200 steps per metre of the maze's shortest path, at most 800.
+# The right-wall follower walks the dead ends the shortest path skips: its
+# successful episodes took a median of 31 steps per metre and up to 213. In
+# the first 20 test mazes (10 episodes each, today's gait) it passes (90 %)
+# in 8 at 100 per metre, 10 at 150, 12 at 200, and 10 at a flat 500 or 14 at
+# a flat 800 steps (mean rates 78-88 %). Solvable: only layouts the wall
+# follower or left-on-contact solve in 2 of 4 probe episodes are kept, which
+# is a selection (docs/maze-format.md,
 # "Maze families").
 name: generalist
 seed: 1
@@ -29,7 +32,7 @@ maze:
   solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
 episode:
   max_steps: 800
-  steps_per_metre: 100
+  steps_per_metre: 200
 fitness:
   distance_metric: geodesic
 gp:
