@@ -52,6 +52,8 @@ SHIPPED_PROGRAMS: Final = {
 }
 """Name -> (shipped config, tokens) of the program files in the shipped ``programs/``
 folder, which ``replay``, ``validate`` and ``flash-brain`` take by name."""
+NAMED_PROGRAMS: Final = {"wall_follower": WALL_FOLLOWER, "left_on_contact": LEFT_ON_CONTACT}
+"""The reference programs by name, as a maze family's ``solvable`` filter names them."""
 
 RANDOM_STREAM: Final = 3  # episode_seed stream of the random-program episodes
 

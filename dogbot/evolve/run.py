@@ -16,6 +16,7 @@ from dogbot.episode.fitness import FitnessFunction
 from dogbot.errors import ConfigError, UsageError
 from dogbot.evolve.backends import make_evaluator
 from dogbot.evolve.checkpoint import RunState
+from dogbot.evolve.family import entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
 from dogbot.evolve.robustness import validate_records
@@ -72,7 +73,7 @@ def prepare(
     flags = {key: value for key, value in (("seed", seed), ("evolution.generations", generations)) if value is not None}
     config = load_config(config_file, overrides, flags)
     _check_seed_sources(config, config_file)
-    experiment = Experiment.from_config(config, str(config_file))
+    experiment = run_experiment(config, str(config_file))
     # Everything that can fail on bad input happens before the folder exists.
     state = Evolution(experiment, LocalPool(experiment, 1)).initial_state()
     folder = RunFolder(Path(out) if out is not None else default_out(config))
@@ -83,8 +84,11 @@ def prepare(
     except BaseException:
         folder.discard()  # disk full half way, say: no half-made folder
         raise
-    here = stored.with_mazes([m.source for m in experiment.mazes])
-    experiment = Experiment(here, experiment.maze, experiment.others, score=fitness)
+    if config.family is None:  # a family's experiment keeps its draw, which the stored config leaves out
+        here = stored.with_mazes([m.source for m in experiment.mazes])
+        experiment = Experiment(here, experiment.maze, experiment.others, score=fitness)
+    else:
+        experiment.score = fitness
     return RunHandle(folder, stored, experiment, state, new=True)
 
 
@@ -117,7 +121,7 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
         except pydantic.ValidationError as error:
             raise config_error_from(error, "--generations") from None
         config = config.model_copy(update={"evolution": evolution})
-    experiment = Experiment.from_config(config, source)
+    experiment = run_experiment(config, source)
     if folder.checkpoint.exists():
         state = folder.load_state()  # validated: one-line errors for a damaged file
         if generations is not None and state.finished == "generations" and state.generation < generations:
@@ -159,7 +163,7 @@ def advance(
         local = workers or handle.config.evaluation.workers or default_workers()
         started = time.perf_counter()
         if validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,
-                            evolution.key_of, local, validating):
+                            evolution.key_of, local, validating, evolution.min_mazes):
             handle.validation_s = time.perf_counter() - started
             handle.folder.save(state, handle.config, experiment.maze)
     finish(handle)
@@ -174,5 +178,7 @@ def finish(handle: RunHandle) -> None:
         evolution = Evolution(experiment, LocalPool(experiment, 1))
         tree = evolution.tree(state.best["program"])
         seed = state.best["evaluation"]["trials"][0]["seed"]
+        if handle.config.family is not None:
+            experiment = entry_experiment(handle.config, state.best)
         result = experiment.run(controller_for(behaviour_key(tree, handle.config.gp.typing)), seed)
         path_plot(experiment.maze, result, handle.folder.path / "best-path.png")

@@ -11,6 +11,7 @@ import pytest
 from dogbot.config import load_config
 from dogbot.errors import ConfigError
 from dogbot.evolve import checkpoint
+from dogbot.evolve.family import run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool
 from dogbot.evolve.racing import episode_bounds, evaluate_generation
@@ -29,7 +30,7 @@ def strip(log):
 
 
 def evolution_for(path):
-    experiment = Experiment.from_config(load_config(path))
+    experiment = run_experiment(load_config(path))  # a maze family's: generation 0's draw
     return Evolution(experiment, LocalPool(experiment, 1))
 
 
@@ -87,8 +88,8 @@ def test_lexicase_picks_the_best_on_some_case_and_leaves_global_random_alone():
 
 @pytest.mark.parametrize(
     "selection",
-    [{"method": "truncation", "rank": "success"}, {"method": "lexicase", "rank": "success"}],
-    ids=["truncation-success", "lexicase"],
+    [{"method": "truncation", "rank": "success"}, {"method": "lexicase", "rank": "success"}, {"method": "random"}],
+    ids=["truncation-success", "lexicase", "random"],
 )
 def test_selection_methods_resume_exactly(tmp_path, selection):
     path = write_config(tmp_path, selection=selection, evolution__trials=2, evolution__stop_on_success=False)
@@ -123,7 +124,7 @@ class ScriptedEvaluator:
         self.outcomes, self.trial_of = outcomes, {seed: i for i, seed in enumerate(seeds)}
         self.asked: dict[str, int] = dict.fromkeys(outcomes, 0)
 
-    def evaluate(self, keys, seeds):
+    def evaluate(self, keys, seeds, experiment=None):
         results = []
         for key in keys:
             self.asked[key] += len(seeds)
