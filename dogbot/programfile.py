@@ -119,6 +119,8 @@ class LoadedProgram:
             files = [str(resolve_maze(m)) for m in mazes]
             # Other mazes: the record's sha256 belongs to its own.
             return self.config.model_copy(update={"maze": files[0] if len(files) == 1 else files, "maze_sha256": None})
+        if self.config.family is not None:
+            return self.config  # a family's record carries its draw: no maze file beside it to check
         own = self.record.get("maze")
         name = own.get("name") if isinstance(own, dict) else None
         path = Path(self.config.maze_files()[0])
