@@ -175,3 +175,11 @@ def cycle_strokes(behaviour: str) -> tuple[tuple[int, ...], ...]:
         strokes, phases = run_phase(codes, phases)
         played.append(strokes)
     return tuple(played)
+
+
+def needs_resync(previous: str | None, behaviour: str) -> bool:
+    """Must the resync (one all-STOP phase) precede a cycle of ``behaviour`` after a cycle of ``previous``?
+
+    ``previous`` is None after a reset (the bits are at their start phase). IDLE
+    needs none and leaves none needed: it is all-STOP itself."""
+    return previous not in (None, IDLE, behaviour) and behaviour != IDLE

@@ -52,7 +52,7 @@ from dogbot.hardware.protocol import (
     run_phase,
     stroke_frames,
 )
-from dogbot.legtables import PHASE_TABLE, cycle_strokes
+from dogbot.legtables import PHASE_TABLE, cycle_strokes, needs_resync  # noqa: F401 (re-exported)
 from dogbot.vocabulary import ACTIONS, IDLE
 
 
@@ -82,14 +82,6 @@ GAITS: Final[dict[str, tuple[int, ...]]] = {name: tuple(p.word for p in phases) 
 
 RESYNC: Final = Phase(ALL_STOP, (STOP,) * len(LEGS))
 """The all-STOP phase strobed before a change of behaviour: every leg back at its start phase."""
-
-
-def needs_resync(previous: str | None, behaviour: str) -> bool:
-    """Must ``RESYNC`` precede a cycle of ``behaviour`` after a cycle of ``previous``?
-
-    ``previous`` is None after a reset (the bits are at their start phase). IDLE
-    needs none and leaves none needed: it is all-STOP itself."""
-    return previous not in (None, IDLE, behaviour) and behaviour != IDLE
 
 
 def cycle_seconds(behaviour: str) -> float:

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from dogbot.legtables import LEGS, PHASE_TABLE, STOP
+from dogbot.legtables import LEGS, PHASE_TABLE, STOP, needs_resync
 from dogbot.twin.engine import mujoco
 from dogbot.twin.legboard import LegBoards, Tables
 from dogbot.twin.model import TwinModel
@@ -48,13 +48,6 @@ class FrameRecord:
     pulses: np.ndarray
     commanded: np.ndarray
     touching: np.ndarray
-
-
-def needs_resync(previous: str | None, behaviour: str) -> bool:
-    """The host's rule (``dogbot.hardware.gaits.needs_resync``, a layer above): an all-STOP
-    phase before a cycle of another behaviour than the previous cycle's; none after a
-    reset (None) or IDLE, none before IDLE (it is all-STOP itself)."""
-    return previous not in (None, IDLE, behaviour) and behaviour != IDLE
 
 
 class Walker:
