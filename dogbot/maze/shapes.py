@@ -44,6 +44,14 @@ def _segments_cross(a: tuple[float, float], b: tuple[float, float], c: tuple[flo
     return side(a, b, c) * side(a, b, d) < 0 and side(c, d, a) * side(c, d, b) < 0
 
 
+def segments_distance(a: Wall, b: Wall) -> float:
+    """Distance between two segments: zero where they cross, else from the nearest endpoint."""
+    if _segments_cross(a[:2], a[2:], b[:2], b[2:]):
+        return 0.0
+    return min(point_distance(a[0], a[1], b), point_distance(a[2], a[3], b),
+               point_distance(b[0], b[1], a), point_distance(b[2], b[3], a))
+
+
 def body_wall_distance(pose: Pose, wall: Wall) -> float:
     """Distance between the robot's rectangular hull at ``pose`` and a wall's centre line.
 

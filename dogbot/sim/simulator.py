@@ -39,7 +39,6 @@ Randomness
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -47,6 +46,7 @@ import pymunk
 
 from dogbot import robot
 from dogbot.maze.model import Maze
+from dogbot.maze.referee import DistanceFn, MazeReferee
 from dogbot.robot import Observation
 from dogbot.sim.clearance import ClearanceGrid
 from dogbot.sim.drivecalls import ZERO, clear_bias, drive_calls, set_angle, set_position, set_spin, set_velocity
@@ -85,8 +85,6 @@ COLLISION_BIAS = 1e-10
 
 NOISE_BLOCK = 128  # unit-noise values drawn at a time (two per cycle)
 
-DistanceFn = Callable[[float, float], float]
-
 _CLEAR = (False,) * len(SENSORS)
 _MOMENT = pymunk.moment_for_box(robot.MASS, (robot.LENGTH, robot.WIDTH))
 _set_shape_body = pymunk.Shape.body.fset
@@ -94,8 +92,8 @@ _set_max_bias = pymunk.Constraint.max_bias.fset
 _set_max_force = pymunk.Constraint.max_force.fset
 
 
-class MazeSim:
-    """The simulated body of the episode runner."""
+class MazeSim(MazeReferee):
+    """The simulated body of the episode runner, and its own referee."""
 
     def __init__(
         self,
@@ -107,13 +105,12 @@ class MazeSim:
         distance: DistanceFn | None = None,
         reference: bool = False,
     ) -> None:
-        self.maze = maze
+        super().__init__(maze, distance)
         self.reference = reference
         self._free = ClearanceGrid(maze).cycle_is_free
         self.gait = gait
         self.substeps = substeps
         self.dt = cycle_seconds / substeps
-        self._distance = distance
         self.settle_steps = SETTLE_STEPS
         self.rng = np.random.default_rng()
         self._noise: list[float] = []
@@ -123,7 +120,6 @@ class MazeSim:
         self._touching = [0] * len(SENSORS)
         self._build_space()
         self._add_robot()
-        self._xy = (maze.start.x, maze.start.y)
 
     # -- construction ----------------------------------------------------
     # The walls and the contact handlers are built once; every reset replaces the
@@ -326,18 +322,7 @@ class MazeSim:
         )
         return Observation(sensors, x, y, calls.get_angle(calls.body))
 
-    def distance_to_goal(self) -> float:
-        x, y = self._xy
-        if self._distance is not None:
-            return self._distance(x, y)
-        goal = self.maze.goal
-        return math.hypot(goal.x - x, goal.y - y)
-
-    def goal_reached(self) -> bool:
-        x, y = self._xy
-        goal = self.maze.goal
-        return math.hypot(goal.x - x, goal.y - y) <= goal.radius
-
+    # distance_to_goal and goal_reached are MazeReferee's, at the pose ``observe`` or ``_glide`` left in ``_xy``.
     def obstacle_to_goal(self) -> bool:
         """The paper's hasObstacle: does the straight line from the robot to the goal cross a wall?"""
         goal = self.maze.goal
