@@ -17,7 +17,7 @@ from dogbot import __version__
 from dogbot.errors import DogbotError
 from dogbot.hardware.protocol import BOOT_BAUDS, LEGS
 from dogbot.limits import MAX_GENERATIONS
-from dogbot.vocabulary import ACTIONS
+from dogbot.vocabulary import ACTIONS, BODIES, SIM
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -218,7 +218,7 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
 @main.command()
 @click.argument("best", metavar="BEST")
 @click.option("--port", help="Run on the robot: /dev/parportN, 'sim' for the virtual robot, "
-              "'brain-sim' for the brain board's image in the emulator.")
+              "'brain-sim' for the brain board's image in the emulator, 'twin' for the MuJoCo twin.")
 @click.option("--seed", type=click.IntRange(min=0), help="Noise seed (default: the seed stored with the program).")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture of the path: .png, .svg, .pdf, .jpg, or .gif for an animation.")
 @click.option("--steps", type=click.IntRange(min=1), help="Override the episode's step limit.")
@@ -243,12 +243,15 @@ def replay(best, port, seed, out, steps, show, sim_speed, trace) -> None:  # typ
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. robot.gait.FORW.turn=-0.16.")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Draw the fan of all episodes' paths to this PNG.")
 @click.option("--workers", type=click.IntRange(min=1), help="Episode processes (default 1; the numbers do not change).")
+@click.option("--body", "body_kind", type=click.Choice(BODIES), default=SIM, show_default=True,
+              help="Run the episodes in the pymunk simulator or on the MuJoCo twin (the 'twin' extra).")
 @domain_errors
-def validate(best, trials, mazes, settings, out, workers) -> None:  # type: ignore[no-untyped-def]
+def validate(best, trials, mazes, settings, out, workers, body_kind) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing."""
     from dogbot.evolve.validate_command import validate_command
 
-    validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, echo=click.echo)
+    validate_command(best, trials=trials, mazes=mazes, settings=settings, out=out, workers=workers, body_kind=body_kind,
+                     echo=click.echo)
 
 
 @main.command()

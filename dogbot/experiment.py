@@ -4,6 +4,10 @@ Evolution, replay and the virtual robot all score a program through
 ``Experiment.run`` and ``Experiment.fitness``, so they cannot disagree. With
 several mazes (``maze:`` a list) ``maze`` is the first and ``run(..., maze=i)``
 picks another; replay and pictures use the first.
+
+``body_kind`` says what the episodes run on: the pymunk simulator (``sim``, what
+evolution uses) or the MuJoCo twin (``twin``, the optional extra; its noise is
+its own, so ``robot.randomize`` and the gait model do not apply to it).
 """
 
 from __future__ import annotations
@@ -22,6 +26,9 @@ from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Maze
 from dogbot.sim.randomize import episode_gait
 from dogbot.sim.simulator import MazeSim
+from dogbot.twin.engine import mujoco
+from dogbot.twin.maze_body import MazeTwin
+from dogbot.vocabulary import BODIES, SIM, TWIN
 
 
 def episode_seed(run_seed: int, generation: int, trial: int, stream: int = 0) -> int:
@@ -45,10 +52,18 @@ class Experiment:
     config: ExperimentConfig
     maze: Maze
     others: tuple[Maze, ...] = ()  # the further mazes of a multi-maze config
-    _bodies: dict[int, MazeSim] = field(default_factory=dict, init=False, repr=False, compare=False)
+    body_kind: str = SIM  # one of vocabulary.BODIES
+    _bodies: dict[int, MazeSim | MazeTwin] = field(default_factory=dict, init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if self.body_kind not in BODIES:
+            raise ValueError(f"unknown body kind {self.body_kind!r} (expected one of {', '.join(BODIES)})")
+        if self.body_kind == TWIN:
+            mujoco()  # a missing extra is one line now, before any episode or worker starts
 
     @classmethod
-    def from_config(cls, config: ExperimentConfig, source: str | None = None, key_prefix: str = "") -> "Experiment":
+    def from_config(cls, config: ExperimentConfig, source: str | None = None, key_prefix: str = "",
+                    body_kind: str = SIM) -> "Experiment":
         """``source`` and ``key_prefix`` name where the config came from, for errors."""
         if source is not None:
             check_maze_exists(config, source, key_prefix)
@@ -64,7 +79,7 @@ class Experiment:
                     key=f"{key_prefix}maze_sha256" + (f"[{i}]" if isinstance(config.maze_sha256, list) else ""),
                 )
             mazes.append(maze)
-        return cls(config, mazes[0], tuple(mazes[1:]))
+        return cls(config, mazes[0], tuple(mazes[1:]), body_kind)
 
     @property
     def mazes(self) -> tuple[Maze, ...]:
@@ -74,7 +89,7 @@ class Experiment:
         """One single-maze experiment per maze (validation reports each maze)."""
         if not self.others:
             return [self]
-        return [Experiment(self.config.for_maze(i), m) for i, m in enumerate(self.mazes)]
+        return [Experiment(self.config.for_maze(i), m, body_kind=self.body_kind) for i, m in enumerate(self.mazes)]
 
     def _distance(self, index: int):  # type: ignore[no-untyped-def]
         if self.config.fitness.distance_metric == "geodesic":
@@ -84,7 +99,9 @@ class Experiment:
         return None
 
     def make_body(self, maze: int = 0, *, reference: bool = False) -> MazeSim:
-        """``reference``: the simulator that steps the contact solver in every cycle (tests, benchmarks)."""
+        """The simulator of maze ``maze`` (whatever ``body_kind``: the virtual robot and
+        the emulated brain board wrap it). ``reference``: the simulator that steps the
+        contact solver in every cycle (tests, benchmarks)."""
         robot = self.config.robot
         return MazeSim(
             self.mazes[maze],
@@ -95,15 +112,16 @@ class Experiment:
             reference=reference,
         )
 
-    def body_for(self, maze: int = 0) -> MazeSim:
-        """One simulator per maze, reused across episodes (reset rebuilds its space)."""
-        if maze not in self._bodies:
-            self._bodies[maze] = self.make_body(maze)
-        return self._bodies[maze]
+    def make_twin(self, maze: int = 0) -> MazeTwin:
+        """The MuJoCo twin in maze ``maze``: its model is built here, once."""
+        return MazeTwin(self.mazes[maze], self.config.twin, distance=self._distance(maze))
 
-    @property
-    def body(self) -> MazeSim:
-        return self.body_for(0)
+    def body_for(self, maze: int = 0) -> MazeSim | MazeTwin:
+        """The ``body_kind`` body of maze ``maze``, one per maze, reused across episodes
+        (a reset puts the robot back at the start)."""
+        if maze not in self._bodies:
+            self._bodies[maze] = self.make_twin(maze) if self.body_kind == TWIN else self.make_body(maze)
+        return self._bodies[maze]
 
     def run(
         self,
@@ -115,7 +133,7 @@ class Experiment:
         record: bool = True,
         maze: int = 0,
     ) -> EpisodeResult:
-        """One episode on maze ``maze``'s simulator (its own referee), or on ``body``
+        """One episode on maze ``maze``'s body (its own referee), or on ``body``
         judged by ``referee`` if any."""
         if body is None:
             body = referee = self.body_for(maze)

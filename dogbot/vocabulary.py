@@ -17,6 +17,12 @@ IDLE: Final = "STOP"
 """What a body does when a program chooses no behaviour this step (loose typing:
 a sensor terminal in an action position). All legs hold still for one cycle."""
 
+SIM: Final = "sim"
+TWIN: Final = "twin"
+BODIES: Final = (SIM, TWIN)
+"""The bodies an experiment can run its episodes on without a robot: the pymunk
+simulator and the MuJoCo twin (``dogbot validate --body``, ``dogbot replay --port twin``)."""
+
 SensorTuple = tuple[bool, bool, bool, bool, bool, bool]
 
 

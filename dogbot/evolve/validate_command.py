@@ -21,6 +21,7 @@ from dogbot.interrupt import deferred_interrupts
 from dogbot.maze.model import Maze
 from dogbot.programfile import load_program
 from dogbot.viz.fan import FanPanel, fan_plot
+from dogbot.vocabulary import SIM, TWIN
 
 
 def validate_command(
@@ -31,6 +32,7 @@ def validate_command(
     settings: Sequence[str] = (),
     out: str | None = None,
     workers: int | None = None,
+    body_kind: str = SIM,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
     loaded = load_program(spec)
@@ -41,22 +43,24 @@ def validate_command(
     if mazes:
         # Another maze: the record's sha256 belongs to its own maze.
         configs = [config.model_copy(update={"maze": str(Path(m)), "maze_sha256": None}) for m in mazes]
-        experiments = [Experiment.from_config(c, source=m) for c, m in zip(configs, mazes)]
+        experiments = [Experiment.from_config(c, source=m, body_kind=body_kind) for c, m in zip(configs, mazes)]
     else:
         # Every maze of the record's run, each on its own.
-        experiments = Experiment.from_config(config, loaded.source.partition("#")[0], "config.").per_maze()
+        experiments = Experiment.from_config(config, loaded.source.partition("#")[0], "config.", body_kind).per_maze()
     settings_ = config.evolution.validation
     n = trials or settings_.trials
     key = behaviour_key(loaded.tree, loaded.record["typing"])
     changed = ", ".join(f"{k}={v}" for k, v in overrides.items())
-    echo(f"validating {loaded.source}: {n} fresh episodes per maze" + (f", with {changed}" if changed else ""))
+    on = " on the MuJoCo twin" if body_kind == TWIN else ""
+    echo(f"validating {loaded.source}{on}: {n} fresh episodes per maze" + (f", with {changed}" if changed else ""))
     with deferred_interrupts():
         result = validate(experiments, key, n, workers=workers or config.evaluation.workers or 1,
                           trajectories=out is not None)
     for line in report_lines(result, settings_.min_rate):
         echo(line)
     stored = loaded.record.get("validation")
-    if stored and not mazes and not overrides and stored.get("trials") == result.trials and stored.get("seed") == result.seed:
+    # The record's validation ran in the simulator.
+    if stored and body_kind == SIM and not mazes and not overrides and stored.get("trials") == result.trials and stored.get("seed") == result.seed:
         same = stored.get("successes") == result.successes
         echo(("reproduces" if same else "DIFFERS from") + f" the record's validation ({stored.get('successes')}/{stored['trials']})")
     if out is not None:

@@ -166,12 +166,12 @@ def _run(experiment: Experiment, task: Task, record: bool) -> Episode:
 
 
 @lru_cache(maxsize=8)
-def _worker_experiment(config_json: str) -> Experiment:
-    return Experiment.from_config(ExperimentConfig.model_validate(json.loads(config_json)))
+def _worker_experiment(config_json: str, body_kind: str) -> Experiment:
+    return Experiment.from_config(ExperimentConfig.model_validate(json.loads(config_json)), body_kind=body_kind)
 
 
-def _run_chunk(configs: tuple[str, ...], tasks: list[Task], record: bool) -> list[Episode]:
-    return [_run(_worker_experiment(configs[task[1]]), task, record) for task in tasks]
+def _run_chunk(configs: tuple[tuple[str, str], ...], tasks: list[Task], record: bool) -> list[Episode]:
+    return [_run(_worker_experiment(*configs[task[1]]), task, record) for task in tasks]
 
 
 def _check(experiments: Sequence[Experiment], trials: int) -> None:
@@ -257,7 +257,7 @@ def screen(
 
 
 def _run_in_pool(experiments: Sequence[Experiment], tasks: list[Task], workers: int, record: bool) -> list[Episode]:
-    configs = tuple(json.dumps(x.config.to_dict(), sort_keys=True) for x in experiments)
+    configs = tuple((json.dumps(x.config.to_dict(), sort_keys=True), x.body_kind) for x in experiments)
     chunks = chunk_keys(tasks, workers)  # a task is one episode
     episodes: list[Episode] = []
     try:

@@ -6,7 +6,9 @@ the episode runs through ``Experiment.run``, so with the stored seed a
 simulator replay reproduces the stored episode fitness exactly. With a port
 the body is the robot behind the parallel-port link (``--port sim``: the
 virtual robot, whose pose is known, so the fitness is too; ``--port
-brain-sim``: the brain board's image in the emulator, see ``dogbot.brain``).
+brain-sim``: the brain board's image in the emulator, see ``dogbot.brain``;
+``--port twin``: the MuJoCo twin in the maze, its own referee like the
+simulator; its episode is the twin's, so it is not held to the stored fitness).
 """
 
 from __future__ import annotations
@@ -28,6 +30,7 @@ from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.validation import describe
 from dogbot.viz.draw import picture_format
 from dogbot.viz.episode import display_missing, show_live, write_picture
+from dogbot.vocabulary import SIM, TWIN
 
 __all__ = ["Interrupted", "ReplayOutcome", "replay"]
 
@@ -42,10 +45,10 @@ class ReplayOutcome:
     latched: list[int] | None = None  # the virtual board's latched words (``--port sim``)
 
 
-def _experiment(config, steps: int | None, source: str, key_prefix: str) -> Experiment:  # type: ignore[no-untyped-def]
+def _experiment(config, steps: int | None, source: str, key_prefix: str, body_kind: str) -> Experiment:  # type: ignore[no-untyped-def]
     if steps is not None:
         config = config.model_copy(update={"episode": config.episode.model_copy(update={"max_steps": steps})})
-    return Experiment.from_config(config, source, key_prefix)
+    return Experiment.from_config(config, source, key_prefix, body_kind)
 
 
 def replay(
@@ -66,7 +69,8 @@ def replay(
     loaded = load_program(spec)
     if loaded.note:
         echo(loaded.note)
-    experiment = _experiment(loaded.config, steps, loaded.source.partition("#")[0], "config.")
+    on_twin = port == TWIN
+    experiment = _experiment(loaded.config, steps, loaded.source.partition("#")[0], "config.", TWIN if on_twin else SIM)
     controller = EchoingController(controller_for(behaviour_key(loaded.tree, loaded.record["typing"])), echo)
     stored_seed = loaded.record.get("seed")
     seed = stored_seed if seed is None else seed
@@ -80,15 +84,16 @@ def replay(
         echo(f"--show: {why_no_window}; no live window (use --out FILE.gif for an animation)")
 
     def start() -> None:
-        echo(f"replaying {loaded.source} on {port or 'the simulator'}, seed {seed}")
+        where = "the MuJoCo twin" if on_twin else port or "the simulator"
+        echo(f"replaying {loaded.source} on {where}, seed {seed}")
         echo(controller.header())
 
     latched = None
-    with stop_report(port, echo) as bodies, deferred_interrupts():
-        if port is None:
+    # The twin, like the simulator, has no port to report on.
+    with stop_report(None if on_twin else port, echo) as bodies, deferred_interrupts():
+        if port is None or on_twin:
             start()
-            sim = experiment.make_body()
-            result = experiment.run(controller, seed, body=sim, referee=sim)
+            result = experiment.run(controller, seed)  # the experiment's body, its own referee
             known = True
         elif port == BRAIN_SIM_PORT:
             from dogbot.brain.emulator import open_brain_sim
@@ -116,14 +121,14 @@ def replay(
     fitness = experiment.fitness(result) if known else None
     for line in terms_text(result, fitness if fitness is not None else math.nan, known):
         echo(line)
-    # The stored fitness belongs to the stored seed and the stored step limit.
-    same_episode = seed == stored_seed and steps in (None, loaded.config.episode.max_steps)
+    # The stored fitness belongs to the simulator, the stored seed and the stored step limit.
+    same_episode = not on_twin and seed == stored_seed and steps in (None, loaded.config.episode.max_steps)
     stored = loaded.record.get("episode_fitness") if same_episode else None
     if stored is not None and fitness is not None:
         verdict = "reproduces" if fitness == stored else f"DIFFERS from ({fitness - stored:+.6g})"
         echo(f"{verdict} the stored episode fitness {stored!r} (seed {seed})")
     recorded = loaded.record.get("simulator_model")
-    if recorded is not None and recorded != MODEL_VERSION:
+    if recorded is not None and recorded != MODEL_VERSION and not on_twin:
         # Trajectories change with the model, so its episodes and fitness may too.
         echo(f"the program was evolved with simulator model {recorded}, this is model {MODEL_VERSION}")
     picture = write_picture(experiment.maze, result, out) if out and known else None
