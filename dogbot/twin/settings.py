@@ -101,13 +101,22 @@ class NoiseSettings(Schema):
     """Relative standard deviation of each foot's friction."""
 
 
+PAPER_FIT: dict[str, dict[str, object]] = {
+    "hip_gain": {"LF": 1.33, "RF": 0.95, "LH": 1.33, "RH": 0.95},
+    "offset_deg": {"LF": [-5.0, 0.0, 0.0], "RF": [5.0, 0.0, 0.0], "LH": [5.0, 0.0, 0.0], "RH": [-5.0, 0.0, 0.0]},
+}
+"""The ``twin.trim`` fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per
+cycle (docs/twin.md): a longer stride on the left (the drift to the right) and the front
+legs turned counter-clockwise, the hind legs clockwise. The shipped gait comes from it."""
+
+
 class TrimSettings(Schema):
-    """Fixed, deliberate differences of this robot (not noise): fitted to the paper's FORW."""
+    """A robot's fixed differences from the nominal design (not noise); none by default."""
 
     hip_gain: dict[str, float] = {}
     """Per leg (LF, RF, LH, RH): the hip servo's degrees per unit, relative to ``servo.deg_per_unit``."""
     offset_deg: dict[str, Annotated[list[float], Field(min_length=3, max_length=3)]] = {}
-    """Per leg: hip, shoulder, knee zero offsets (deg, in the keyframes' sense)."""
+    """Per leg: hip, shoulder, knee zero offsets (deg, in the keyframes' sense: hip forward)."""
 
     @field_validator("hip_gain", "offset_deg")
     @classmethod
