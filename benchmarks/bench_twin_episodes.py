@@ -1,6 +1,6 @@
 """Whole maze episodes in the MuJoCo twin: what they cost, and how a program transfers from the simulator.
 
-Run: ``python benchmarks/bench_twin_episodes.py [--program best.json] [--quick]``.
+Run: ``python benchmarks/bench_twin_episodes.py [--program best.json] [--set KEY=VALUE]... [--quick]``.
 The program is maze 1's reference wall follower (dogbot.evolve.reference) in
 configs/maze1.yaml, or a stored program (``--program``, its own config). It
 prints, one figure per line:
@@ -22,7 +22,7 @@ import argparse
 import time
 from pathlib import Path
 
-from dogbot.config import load_config
+from dogbot.config import load_config, parse_settings, with_overrides
 from dogbot.evolve.reference import WALL_FOLLOWER, program_key
 from dogbot.evolve.validation import Counts, validate, validation_seed
 from dogbot.experiment import Experiment
@@ -47,6 +47,8 @@ def main() -> None:
     parser.add_argument("--trials", type=int, default=100, help="episodes of each validation")
     parser.add_argument("--transfer", type=int, default=20, help="the twin's rate is also given over its first N episodes")
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--set", dest="settings", action="append", default=[], metavar="KEY=VALUE",
+                        help="change the config (both bodies), e.g. twin.servo.deg_per_unit=0.72")
     parser.add_argument("--quick", action="store_true", help="a few short episodes (CI)")
     args = parser.parse_args()
     if args.program is not None:
@@ -54,11 +56,14 @@ def main() -> None:
         config, key, name = loaded.config, behaviour_key(loaded.tree, loaded.record["typing"]), str(args.program)
     else:
         config, key, name = load_config(CONFIG), program_key(WALL_FOLLOWER), "maze 1's reference wall follower"
+    if args.settings:
+        config = with_overrides(config, parse_settings(args.settings), "--set")
     if args.quick:
         config = config.model_copy(update={"episode": config.episode.model_copy(update={"max_steps": 4})})
         args.episodes, args.trials, args.transfer = 1, 2, 2
     sim, twin = (Experiment.from_config(config, body_kind=kind) for kind in (SIM, TWIN))
-    print(f"program: {name}; maze {sim.maze.name}; at most {config.episode.max_steps} steps an episode")
+    changed = "".join(f"; {setting}" for setting in args.settings)
+    print(f"program: {name}; maze {sim.maze.name}; at most {config.episode.max_steps} steps an episode{changed}")
 
     started = time.perf_counter()
     twin.body_for(0)
