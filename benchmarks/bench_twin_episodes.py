@@ -1,8 +1,9 @@
 """Whole maze episodes in the MuJoCo twin: what they cost, and how a program transfers from the simulator.
 
 Run: ``python benchmarks/bench_twin_episodes.py [--program best.json] [--set KEY=VALUE]... [--quick]``.
-The program is maze 1's reference wall follower (dogbot.evolve.reference) in
-configs/maze1.yaml, or a stored program (``--program``, its own config). It
+The program is a shipped maze's reference program (dogbot.evolve.reference;
+``--reference maze1``, the default, is the wall follower) in its shipped config
+(configs/maze1.yaml), or a stored program (``--program``, its own config). It
 prints, one figure per line:
 
 - the cost of one twin episode on one core (``--episodes`` of them in this
@@ -23,14 +24,14 @@ import time
 from pathlib import Path
 
 from dogbot.config import load_config, parse_settings, with_overrides
-from dogbot.evolve.reference import WALL_FOLLOWER, program_key
+from dogbot.evolve.reference import REFERENCE_PROGRAMS, program_key
 from dogbot.evolve.validation import Counts, validate, validation_seed
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.programfile import load_program
 from dogbot.vocabulary import SIM, TWIN
 
-CONFIG = Path(__file__).resolve().parents[1] / "configs" / "maze1.yaml"
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 
 
 def _row(label: str, counts: Counts) -> str:
@@ -42,7 +43,9 @@ def _row(label: str, counts: Counts) -> str:
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--program", type=Path, help="a best.json (default: maze 1's reference wall follower)")
+    parser.add_argument("--program", type=Path, help="a best.json (default: a shipped maze's reference program)")
+    parser.add_argument("--reference", choices=sorted(REFERENCE_PROGRAMS), default="maze1",
+                        help="without --program: this maze's reference program in its shipped config")
     parser.add_argument("--episodes", type=int, default=3, help="episodes timed on one core")
     parser.add_argument("--trials", type=int, default=100, help="episodes of each validation")
     parser.add_argument("--transfer", type=int, default=20, help="the twin's rate is also given over its first N episodes")
@@ -55,7 +58,8 @@ def main() -> None:
         loaded = load_program(str(args.program))
         config, key, name = loaded.config, behaviour_key(loaded.tree, loaded.record["typing"]), str(args.program)
     else:
-        config, key, name = load_config(CONFIG), program_key(WALL_FOLLOWER), "maze 1's reference wall follower"
+        tokens = REFERENCE_PROGRAMS[args.reference]
+        config, key, name = load_config(CONFIGS / f"{args.reference}.yaml"), program_key(tokens), f"{args.reference}'s reference program"
     if args.settings:
         config = with_overrides(config, parse_settings(args.settings), "--set")
     if args.quick:
