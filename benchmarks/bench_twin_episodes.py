@@ -7,7 +7,9 @@ The program is a shipped maze's reference program (dogbot.evolve.reference;
 prints, one figure per line:
 
 - the cost of one twin episode on one core (``--episodes`` of them in this
-  process, after the model is built: seconds per episode and per step);
+  process, after the model is built: seconds per episode and per step), and
+  how often each sensor reads touched in those episodes and in the
+  simulator's on the same seeds;
 - the transfer: the program's validation in the pymunk simulator and on the
   twin, side by side, on the same validation seeds (the twin's first
   ``--transfer`` episodes are exactly ``dogbot validate --body twin --trials 20``);
@@ -29,7 +31,7 @@ from dogbot.evolve.validation import Counts, validate, validation_seed
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.programfile import load_program
-from dogbot.vocabulary import SIM, TWIN
+from dogbot.vocabulary import SENSORS, SIM, TWIN
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 
@@ -72,20 +74,27 @@ def main() -> None:
     started = time.perf_counter()
     twin.body_for(0)
     print(f"twin model of the maze built in {time.perf_counter() - started:.2f} s (once per process)")
-    steps, started = 0, time.perf_counter()
+    steps, started, readings = 0, time.perf_counter(), []
     for trial in range(args.episodes):
-        steps += twin.run(controller_for(key), validation_seed(0, trial), record=False).time
+        result = twin.run(controller_for(key), validation_seed(0, trial))
+        steps += result.time
+        readings += [s.after.sensors for s in result.trajectory]
     seconds = time.perf_counter() - started
     print(f"one twin episode on one core: {seconds / args.episodes:.2f} s "
           f"({args.episodes} episodes, {steps / args.episodes:.0f} steps each on average, {1000 * seconds / steps:.0f} ms a step)")
+    sim_readings = [s.after.sensors for t in range(args.episodes) for s in sim.run(controller_for(key), validation_seed(0, t)).trajectory]
+    for label, seen in (("simulator", sim_readings), ("twin", readings)):
+        shares = ", ".join(f"{name} {sum(r[i] for r in seen) / max(len(seen), 1):.0%}" for i, name in enumerate(SENSORS))
+        print(f"sensors touched after a step, {label} (the same {args.episodes} seeds): {shares}")
 
     in_sim = validate([sim], key, args.trials)
     print(_row(f"simulator, {args.trials} episodes", in_sim))
     started = time.perf_counter()
     on_twin = validate([twin], key, args.trials, workers=args.workers, trajectories=True)
     wall = time.perf_counter() - started
-    first = Counts.of(on_twin.episodes[: args.transfer])
-    print(_row(f"twin, the first {args.transfer} episodes", first) + " (target: >= 80 % if the simulator passes)")
+    first_n = min(args.transfer, args.trials)
+    first = Counts.of(on_twin.episodes[:first_n])
+    print(_row(f"twin, the first {first_n} episodes", first) + " (target: >= 80 % if the simulator passes)")
     print(_row(f"twin, {args.trials} episodes", on_twin))
     print(f"twin validation, {args.trials} episodes on {args.workers} workers: {wall:.1f} s "
           f"({wall / args.trials:.2f} s an episode; target for 100 on 2 workers: <= 600 s)")
