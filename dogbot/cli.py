@@ -17,7 +17,7 @@ from dogbot import __version__
 from dogbot.errors import DogbotError
 from dogbot.hardware.protocol import BOOT_BAUDS, LEGS
 from dogbot.limits import MAX_GENERATIONS
-from dogbot.vocabulary import ACTIONS
+from dogbot.vocabulary import ACTIONS, BODIES, SIM
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -244,7 +244,7 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
 @main.command()
 @click.argument("best", metavar="BEST")
 @click.option("--port", help="Run on the robot: /dev/parportN, 'sim' for the virtual robot, "
-              "'brain-sim' for the brain board's image in the emulator.")
+              "'brain-sim' for the brain board's image in the emulator, 'twin' for the MuJoCo twin.")
 @click.option("--seed", type=click.IntRange(min=0), help="Noise seed (default: the seed stored with the program).")
 @click.option("--maze", type=click.Path(dir_okay=False), metavar="FILE|NAME",
               help="Replay in this maze, a file or a shipped maze's name (default: the program's own, beside BEST).")
@@ -279,8 +279,10 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
 @click.option("--family", metavar="CONFIG", help="Validate in this maze family's unseen test mazes (a config file or shipped name).")
 @click.option("--mazes", "test_mazes", type=click.IntRange(min=1),
               help="With a maze family: how many test mazes (default: its evolution.validation.mazes).")
+@click.option("--body", "body_kind", type=click.Choice(BODIES), default=SIM, show_default=True,
+              help="Run the episodes in the pymunk simulator or on the MuJoCo twin (the 'twin' extra).")
 @domain_errors
-def validate(best, program, config_file, trials, mazes, settings, out, workers, family, test_mazes) -> None:  # type: ignore[no-untyped-def]
+def validate(best, program, config_file, trials, mazes, settings, out, workers, family, test_mazes, body_kind) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing.
 
     BEST is a best.json, hall_of_fame.json#N (entries counted from 0), a run folder or a shipped
@@ -292,7 +294,8 @@ def validate(best, program, config_file, trials, mazes, settings, out, workers, 
     if (program is None) != (config_file is None):
         raise click.UsageError("--program and --config CONFIG go together (a program file carries its own config)")
     validate_command(best, program=program, config_file=config_file, trials=trials, mazes=mazes, settings=settings,
-                     out=out, workers=workers, family=family, test_mazes=test_mazes, echo=click.echo)
+                     out=out, workers=workers, family=family, test_mazes=test_mazes, body_kind=body_kind,
+                     echo=click.echo)
 
 
 @main.command()

@@ -43,6 +43,7 @@ from dogbot.evolve.reference import NAMED_PROGRAMS, program_key
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.controller import controller_for
 from dogbot.maze.family import MazeFamily
+from dogbot.vocabulary import SIM
 
 MAZE_STREAM = 5  # the SeedSequence stream of the training draws
 PROBE_STREAM = 6  # episode_seed stream of the solvability probes
@@ -177,9 +178,9 @@ def entry_experiment(config: ExperimentConfig, entry: dict[str, Any]) -> Experim
     return Experiment.from_config(config.with_drawn(entry["mazes"]))
 
 
-def held_out_experiments(config: ExperimentConfig, count: int) -> list[Experiment]:
-    """One single-maze experiment per test maze (validation reports each maze)."""
-    return Experiment.from_config(config.with_drawn(held_out_seeds(config, count))).per_maze()
+def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = SIM) -> list[Experiment]:
+    """One single-maze experiment per test maze (validation reports each maze), on ``body_kind``."""
+    return Experiment.from_config(config.with_drawn(held_out_seeds(config, count)), body_kind=body_kind).per_maze()
 
 
 @dataclass(frozen=True)

@@ -28,6 +28,7 @@ from dogbot.programfile import load_program, program_from_text
 from dogbot.resources import resolve_config
 from dogbot.viz.draw import picture_format
 from dogbot.viz.fan import FanPanel, fan_plot
+from dogbot.vocabulary import SIM, TWIN
 
 
 def validate_command(
@@ -42,6 +43,7 @@ def validate_command(
     workers: int | None = None,
     family: str | None = None,
     test_mazes: int | None = None,
+    body_kind: str = SIM,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
     """Validate the program in ``spec`` (a program file), or the hand-written ``program``
@@ -67,20 +69,21 @@ def validate_command(
     if family is not None or loaded.config.family is not None:
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
-        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes)
+        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind)
     else:
         if test_mazes is not None:
             raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")
         config = loaded.maze_config(mazes)
         config = with_overrides(config, overrides, "--set") if overrides else config
         # Every maze, each on its own.
-        experiments = Experiment.from_config(config, config_source, key_prefix).per_maze()
+        experiments = Experiment.from_config(config, config_source, key_prefix, body_kind).per_maze()
     settings_ = config.evolution.validation
     n = trials or settings_.trials
     key = behaviour_key(loaded.tree, loaded.record["typing"])
     changed = ", ".join(f"{k}={v}" for k, v in overrides.items())
     where = f" in {len(experiments)} test mazes ({config.family.describe()})" if config.family else ""
-    echo(f"validating {label}: {n} fresh episodes per maze{where}" + (f", with {changed}" if changed else ""))
+    on = " on the MuJoCo twin" if body_kind == TWIN else ""
+    echo(f"validating {label}{on}: {n} fresh episodes per maze{where}" + (f", with {changed}" if changed else ""))
     with deferred_interrupts():
         result = validate(experiments, key, n, workers=workers or config.evaluation.workers or 1,
                           trajectories=out is not None)
@@ -88,13 +91,17 @@ def validate_command(
     if config.family is not None:
         for line in family_lines(result, settings_.min_rate, settings_.min_mazes, _row):
             echo(line)
-        verdict = same_as_record(stored, result, settings_.min_rate) if family is None and not overrides else None
+        # The record's validation ran in the simulator.
+        same_run = family is None and not overrides and body_kind == SIM
+        verdict = same_as_record(stored, result, settings_.min_rate) if same_run else None
         if verdict:
             echo(verdict)
     else:
         for line in report_lines(result, settings_.min_rate):
             echo(line)
-    if stored and not config.family and not mazes and not overrides and stored.get("trials") == result.trials and stored.get("seed") == result.seed:
+    # The record's validation ran in the simulator.
+    if (stored and body_kind == SIM and not config.family and not mazes and not overrides
+            and stored.get("trials") == result.trials and stored.get("seed") == result.seed):
         same = stored.get("successes") == result.successes
         echo(("reproduces" if same else "DIFFERS from") + f" the record's validation ({stored.get('successes')}/{stored['trials']})")
     if out is not None:
