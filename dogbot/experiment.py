@@ -16,7 +16,7 @@ import numpy as np
 from dogbot.config import ExperimentConfig
 from dogbot.episode.body import Body, Controller, Referee
 from dogbot.episode.fitness import paper_fitness
-from dogbot.episode.runner import EpisodeResult, run_episode
+from dogbot.episode.runner import Episode, EpisodeResult, run_episode
 from dogbot.errors import ConfigError
 from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Maze
@@ -119,12 +119,25 @@ class Experiment:
         judged by ``referee`` if any."""
         if body is None:
             body = referee = self.body_for(maze)
+        self._ready(body, seed)
+        return run_episode(controller, body, self.config.episode.limits(), referee=referee, seed=seed, record=record)
+
+    def episode(self, seed: int, *, maze: int = 0, record: bool = True) -> Episode:
+        """The episode ``run`` would run with ``seed`` on maze ``maze``'s simulator, begun,
+        for a caller that chooses the actions itself (the Gymnasium environment).
+        It ends the same way, step for step; the caller halts the body when it is over."""
+        body = self.body_for(maze)
+        self._ready(body, seed)
+        episode = Episode(body, self.config.episode.limits(), referee=body, record=record)
+        episode.begin(seed)
+        return episode
+
+    def _ready(self, body: Body, seed: int) -> None:
         randomize = self.config.robot.randomize
         if randomize is not None and isinstance(body, MazeSim):
             # The episode's own robot: gait means drawn from its seed (the
             # simulator's noise stream is left as it is).
             body.gait = episode_gait(self.config.robot.gait_model(), randomize.step, randomize.turn, seed)
-        return run_episode(controller, body, self.config.episode.limits(), referee=referee, seed=seed, record=record)
 
     def fitness(self, result: EpisodeResult) -> float:
         return paper_fitness(result, self.config.fitness.weights())

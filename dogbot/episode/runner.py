@@ -12,6 +12,10 @@ it calls ``body.halt()`` on every way out, so hardware always ends at STOP.
 Without a referee the goal terms are unknown: ``min_distance`` is NaN and
 ``is_goal`` and ``has_obstacle`` are false.
 Ctrl-C deferred by ``dogbot.interrupt`` takes effect between steps.
+
+The rules live in ``Episode``, which a caller can also step itself: the
+Gymnasium environment (``dogbot.envs``) feeds it an agent's actions instead of
+a controller's, so its episodes end exactly where the runner's do.
 """
 
 from __future__ import annotations
@@ -62,6 +66,87 @@ class EpisodeResult:
         }
 
 
+class Episode:
+    """One episode's bookkeeping and its stop rules, a step at a time.
+
+    ``run_episode`` drives it with a controller; the Gymnasium environment
+    (``dogbot.envs``) drives it with an agent's actions. Both therefore stop
+    for the same reasons at the same step: ``stop_reason`` is None while the
+    episode goes on, then "goal", "dead" or "time" (checked in that order
+    after every step). The caller calls ``body.halt()`` on every way out.
+    """
+
+    __slots__ = ("body", "referee", "limits", "record", "start", "observation", "trajectory", "min_distance",
+                 "time", "stop_reason", "_previous_action", "_run_length", "_dead_repeats", "_max_steps")
+
+    def __init__(self, body: Body, limits: EpisodeLimits, *, referee: Referee | None, record: bool = True):
+        self.body = body
+        self.referee = referee
+        self.limits = limits
+        self.record = record
+        self._dead_repeats, self._max_steps = limits.dead_repeats, limits.max_steps
+
+    def begin(self, seed: int | None = None) -> Observation:
+        """Put the robot at the start; the episode may be over at once (started at the goal)."""
+        referee = self.referee
+        self.observation = self.start = self.body.reset(seed)
+        self.min_distance = referee.distance_to_goal() if referee is not None else math.nan
+        self.trajectory: list[StepRecord] = []
+        self._previous_action: str | None = None
+        self._run_length = 0
+        self.time = 0
+        self.stop_reason: str | None = None
+        if referee is not None and referee.goal_reached():
+            self.stop_reason = "goal"
+        elif self.limits.max_steps <= 0:
+            self.stop_reason = "time"
+        return self.observation
+
+    def step(self, action: str) -> Observation:
+        """One cycle of ``action``; afterwards ``stop_reason`` says whether the episode is over."""
+        # (Few attribute look-ups: this runs once per step of every episode.)
+        if action == self._previous_action:
+            run_length = self._run_length = self._run_length + 1
+        else:
+            run_length = self._run_length = 1
+            self._previous_action = action
+        before = self.observation
+        self.observation = observation = self.body.step(action)
+        time = self.time = self.time + 1
+        if self.record:
+            self.trajectory.append(StepRecord(action, before.sensors, observation))
+        referee = self.referee
+        if referee is not None:
+            distance = referee.distance_to_goal()
+            if distance < self.min_distance:
+                self.min_distance = distance
+            if referee.goal_reached():
+                self.stop_reason = "goal"
+                return observation
+        if run_length > self._dead_repeats:
+            self.stop_reason = "dead"
+        elif time >= self._max_steps:
+            self.stop_reason = "time"
+        return observation
+
+    def result(self) -> EpisodeResult:
+        """The finished episode (call once ``stop_reason`` is set)."""
+        stop_reason = self.stop_reason
+        assert stop_reason is not None, "the episode is still going"
+        referee = self.referee
+        return EpisodeResult(
+            time=self.time,
+            is_goal=stop_reason == "goal",
+            min_distance=self.min_distance,
+            has_obstacle=referee is not None and referee.obstacle_to_goal(),
+            is_killed=stop_reason == "dead",
+            stop_reason=stop_reason,
+            start=self.start,
+            final=self.observation,
+            trajectory=self.trajectory,
+        )
+
+
 def run_episode(
     controller: Controller,
     body: Body,
@@ -74,46 +159,12 @@ def run_episode(
     """Run one episode of ``controller`` on ``body`` from the start pose, judged by ``referee``."""
     try:
         controller.reset()
-        observation = start = body.reset(seed)
-        min_distance = referee.distance_to_goal() if referee is not None else math.nan
-        trajectory: list[StepRecord] = []
-        previous_action = None
-        run_length = 0
-        time = 0
-        stop_reason = "time"
-        is_goal = referee is not None and referee.goal_reached()
-        if is_goal:
-            stop_reason = "goal"
-        while not is_goal and time < limits.max_steps:
+        episode = Episode(body, limits, referee=referee, record=record)
+        observation = episode.begin(seed)
+        step = episode.step
+        while episode.stop_reason is None:
             check_interrupt()
-            action = controller(observation.sensors)
-            run_length = run_length + 1 if action == previous_action else 1
-            previous_action = action
-            sensors_before = observation.sensors
-            observation = body.step(action)
-            time += 1
-            if record:
-                trajectory.append(StepRecord(action, sensors_before, observation))
-            if referee is not None:
-                distance = referee.distance_to_goal()
-                if distance < min_distance:
-                    min_distance = distance
-                if referee.goal_reached():
-                    is_goal, stop_reason = True, "goal"
-                    break
-            if run_length > limits.dead_repeats:
-                stop_reason = "dead"
-                break
-        return EpisodeResult(
-            time=time,
-            is_goal=is_goal,
-            min_distance=min_distance,
-            has_obstacle=referee is not None and referee.obstacle_to_goal(),
-            is_killed=stop_reason == "dead",
-            stop_reason=stop_reason,
-            start=start,
-            final=observation,
-            trajectory=trajectory,
-        )
+            observation = step(controller(observation.sensors))
+        return episode.result()
     finally:
         body.halt()

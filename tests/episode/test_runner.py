@@ -138,3 +138,23 @@ def test_obstacle_weight_sign_can_be_flipped():
     paper = paper_fitness(behind)
     flipped = paper_fitness(behind, FitnessWeights(obstacle=-50000.0))
     assert paper - flipped == 100000
+
+
+def test_an_episode_stepped_by_hand_ends_where_the_runner_ends():
+    # The Gymnasium environment steps Episode itself: same stops, same result.
+    from dogbot.episode.runner import Episode
+
+    cases = [(["FORW"], [100.0], None), (["FORW"] * 50 + ["LEFT"] + ["FORW"] * 60, [100.0], None),
+             (["FORW", "BACK"], [50.0, 40.0, 30.0, 5.0], 3)]
+    for actions, distances, goal_at in cases:
+        limits = EpisodeLimits(max_steps=100, dead_repeats=50)
+        expected = judged(Cycle(actions), ScriptedBody(distances, goal_at), limits)
+        body = ScriptedBody(distances, goal_at)
+        episode = Episode(body, limits, referee=body)
+        episode.begin(0)
+        script = Cycle(actions)
+        while episode.stop_reason is None:
+            episode.step(script(None))
+        got = episode.result()
+        assert (got.time, got.stop_reason, got.min_distance) == (expected.time, expected.stop_reason, expected.min_distance)
+        assert got.trajectory == expected.trajectory
