@@ -46,6 +46,19 @@ def resolve_config(name: str | Path) -> Path:
                       f"(shipped: {', '.join(shipped_configs())})", source=name)
 
 
+def resolve_maze(name: str | Path) -> Path:
+    """A maze file path as given, or, when no such file exists and it is a relative
+    name (``maze1``, ``maze1.yaml``), the shipped maze of that name."""
+    path = Path(name)
+    if path.exists() or path.is_absolute():
+        return path
+    candidate = shipped("mazes") / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
+    if candidate.is_file():
+        return candidate
+    names = sorted(p.stem for p in shipped("mazes").glob("*.yaml"))
+    raise ConfigError(f"no such maze file, and no shipped maze of that name (shipped: {', '.join(names)})", source=name)
+
+
 def init_examples(directory: str | Path) -> tuple[list[Path], list[Path]]:
     """Copy the example configs and mazes into ``directory``; files already there are kept.
     Returns (written, kept)."""

@@ -1,0 +1,206 @@
+"""The Gymnasium environment: the robot in a maze, one gait cycle per step."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+from gymnasium.error import ResetNeeded
+
+from dogbot.config import ExperimentConfig, load_config
+from dogbot.episode.runner import Episode
+from dogbot.experiment import Experiment
+from dogbot.resources import resolve_config, resolve_maze
+from dogbot.robot import Pose
+from dogbot.vocabulary import ACTIONS
+
+Reward = Literal["fitness", "shaped"]
+REWARDS: tuple[str, ...] = ("fitness", "shaped")
+SEED_RANGE = 2**32  # an unseeded reset draws the episode's noise seed below this
+
+
+def experiment_for(maze: str | Path | None = None, config: str | Path | ExperimentConfig | None = None) -> Experiment:
+    """The experiment an environment runs: ``config`` (a file, a shipped config's name, or a
+    config; default: every default of the schema, the paper's settings) with ``maze`` (a file
+    or a shipped maze's name) in place of its own. Neither given: the shipped maze1 config."""
+    if config is None and maze is None:
+        config = "maze1"
+    if isinstance(config, ExperimentConfig):
+        resolved = config
+    elif config is not None:
+        resolved = load_config(resolve_config(config))
+    else:
+        resolved = ExperimentConfig(maze=str(resolve_maze(maze)))  # type: ignore[arg-type]
+    if maze is not None and config is not None:
+        resolved = resolved.model_copy(update={"maze": str(resolve_maze(maze)), "maze_sha256": None})
+    return Experiment.from_config(resolved, source=str(config) if config is not None else None)
+
+
+class MazeEnv(gym.Env[np.ndarray, int]):
+    """
+    ## Description
+
+    dogbot's robot, 23 x 30 cm with six touch sensors, in one of its mazes, as the
+    episode runner runs it: every step is one gait cycle of a behaviour, with the
+    config's gait noise (``robot.gait``, ``robot.randomize``), and every episode ends
+    by the runner's own rules (``dogbot.episode.runner.Episode``). For the same seed
+    and actions the trajectory equals ``Experiment.run``'s, step for step.
+
+    ## Action Space
+
+    ``Discrete(4)``, in the order of ``dogbot.vocabulary.ACTIONS``:
+    0 FORW, 1 BACK, 2 LEFT, 3 RIGHT.
+
+    ## Observation Space
+
+    ``MultiBinary(6)``: the sensors in the order of ``dogbot.vocabulary.SENSORS``,
+    1 = touching: SL, SR (the front feelers), TS1, TS2, TS3, TS4 (the front, right,
+    rear and left bumper bars). Nothing else: the robot does not know its pose,
+    so a policy over the observation is a 64-entry table, a strict program.
+
+    ## Rewards
+
+    ``reward="fitness"`` (the default): 0 on every step but the last, which pays
+    the paper's fitness of the whole episode with the config's weights
+    (``dogbot.episode.fitness``): 20000 + 200000 isGoal - 1000 minDistance
+    - 50000 (-1)^hasObstacle - 100000 iskilled - 1000 Time, distances in cm.
+
+    ``reward="shaped"``: the same, plus on every step the progress towards the
+    goal, ``fitness.distance`` x (distance before - distance after), the distance
+    as the fitness measures it (Euclidean, or geodesic when the config says so).
+    A potential-based term: its sum over an episode is fixed by the first and
+    last distance alone.
+
+    ``reward_scale`` multiplies every reward (1e-5 brings the fitness near 1).
+
+    ## Starting State
+
+    The maze's start pose. ``reset(seed=s)`` gives the episode ``Experiment.run``
+    runs with noise seed ``s``; ``reset()`` draws the next seed from the
+    environment's generator (seeded by the last seeded reset).
+    ``options={"maze": i}`` picks maze ``i`` of a multi-maze config.
+
+    ## Episode End
+
+    1. Termination: the goal is reached.
+    2. Termination: the dead rule, the same action more than
+       ``episode.dead_repeats`` (50) times in a row.
+    3. Truncation: ``episode.max_steps`` (100) steps.
+
+    ``info`` carries ``pose`` (x, y in cm, heading in radians, not wrapped),
+    ``distance_to_goal`` (cm), ``steps``, ``stop_reason`` (None while the episode
+    goes on, then "goal", "dead" or "time") and, at the end, ``fitness`` and
+    ``terms`` (the paper's fitness variables).
+
+    ## Arguments
+
+    ``gymnasium.make("dogbot/Maze-v0", maze=..., config=..., reward="fitness",
+    reward_scale=1.0, render_mode=None | "rgb_array")``: ``maze`` a maze file or a
+    shipped maze's name ("maze1"); ``config`` a config file or a shipped config's
+    name (default: the paper's settings); neither: the shipped maze1 config.
+    ``experiment=`` gives an ``Experiment`` directly.
+    ``render()`` returns a top-down RGB frame: the maze, the path so far, the robot.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 5}
+
+    def __init__(
+        self,
+        maze: str | Path | None = None,
+        config: str | Path | ExperimentConfig | None = None,
+        *,
+        reward: Reward = "fitness",
+        reward_scale: float = 1.0,
+        render_mode: str | None = None,
+        experiment: Experiment | None = None,
+    ):
+        if reward not in REWARDS:
+            raise ValueError(f"reward must be one of {', '.join(REWARDS)}, got {reward!r}")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.experiment = experiment if experiment is not None else experiment_for(maze, config)
+        self.reward_mode = reward
+        self.reward_scale = float(reward_scale)
+        self.render_mode = render_mode
+        self.action_space = spaces.Discrete(len(ACTIONS))
+        self.observation_space = spaces.MultiBinary(6)
+        self._episode: Episode | None = None
+        self._maze = 0
+        self._distance = 0.0
+        self._renderer: Any = None
+
+    # -- the Gymnasium API ---------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
+        super().reset(seed=seed)
+        noise_seed = seed if seed is not None else int(self.np_random.integers(SEED_RANGE))
+        maze = int((options or {}).get("maze", 0))
+        if not 0 <= maze < len(self.experiment.mazes):
+            raise ValueError(f"options['maze']: {maze} is not a maze of this config (0-{len(self.experiment.mazes) - 1})")
+        self._halt()
+        self._maze = maze
+        self.noise_seed = noise_seed
+        self._episode = self.experiment.episode(noise_seed, maze=maze, record=self.render_mode is not None)
+        self._distance = self._referee_distance()
+        return self._observe(), self._info()
+
+    def step(self, action: int) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        episode = self._episode
+        if episode is None or episode.stop_reason is not None:
+            raise ResetNeeded("call reset() before step(): the episode is over or has not begun")
+        episode.step(ACTIONS[int(action)])
+        reward = 0.0
+        distance = self._referee_distance()
+        if self.reward_mode == "shaped":
+            reward += self.experiment.config.fitness.distance * (self._distance - distance)
+        self._distance = distance
+        info = self._info()
+        reason = episode.stop_reason
+        if reason is not None:
+            episode.body.halt()  # as the runner does on every way out
+            result = episode.result()
+            fitness = self.experiment.fitness(result)
+            reward += fitness
+            info.update(fitness=fitness, terms=result.terms())
+        return self._observe(), reward * self.reward_scale, reason in ("goal", "dead"), reason == "time", info
+
+    def render(self) -> np.ndarray | None:  # type: ignore[override]
+        if self.render_mode is None:
+            gym.logger.warn("render() without a render_mode: make the environment with render_mode='rgb_array'")
+            return None
+        if self._episode is None:
+            raise ResetNeeded("call reset() before render()")
+        from dogbot.viz.frames import FrameRenderer  # matplotlib only for those who render
+
+        maze = self.experiment.mazes[self._maze]
+        if self._renderer is None or self._renderer.maze is not maze:
+            self._renderer = FrameRenderer(maze)
+        episode = self._episode
+        observations = [episode.start, *(s.after for s in episode.trajectory)]
+        poses = [Pose(o.x, o.y, o.heading) for o in observations]
+        title = f"{maze.name}: step {episode.time}" + (f", {episode.stop_reason}" if episode.stop_reason else "")
+        return self._renderer.frame(poses, [o.sensors for o in observations], title)  # type: ignore[no-any-return]
+
+    def close(self) -> None:
+        self._halt()
+        self._renderer = None
+
+    # -- helpers ---------------------------------------------------------------
+    def _halt(self) -> None:
+        if self._episode is not None and self._episode.stop_reason is None:
+            self._episode.body.halt()
+
+    def _referee_distance(self) -> float:
+        referee = self._episode.referee  # type: ignore[union-attr]
+        return referee.distance_to_goal()  # type: ignore[union-attr]
+
+    def _observe(self) -> np.ndarray:
+        return np.array(self._episode.observation.sensors, dtype=np.int8)  # type: ignore[union-attr]
+
+    def _info(self) -> dict[str, Any]:
+        episode = self._episode
+        o = episode.observation  # type: ignore[union-attr]
+        return {"pose": (o.x, o.y, o.heading), "distance_to_goal": self._distance, "steps": episode.time,  # type: ignore[union-attr]
+                "stop_reason": episode.stop_reason, "noise_seed": self.noise_seed}  # type: ignore[union-attr]
