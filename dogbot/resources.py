@@ -33,30 +33,27 @@ def shipped_configs() -> list[str]:
     return sorted(path.relative_to(root).with_suffix("").as_posix() for path in root.rglob("*.yaml"))
 
 
-def resolve_config(name: str | Path) -> Path:
-    """A config file path as given, or, when no such file exists and it is a relative
-    name (``maze1``, ``maze1.yaml``, ``paper/maze1``), the shipped config of that name."""
+def _resolve(name: str | Path, folder: str, shipped_names: list[str], kind: str) -> Path:
+    """A file path as given, or, when no such file exists and it is a relative name
+    (``maze1``, ``maze1.yaml``, ``paper/maze1``), the shipped file of that name in ``folder``."""
     path = Path(name)
     if path.exists() or path.is_absolute():
         return path
-    candidate = shipped("configs") / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
+    candidate = shipped(folder) / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
     if candidate.is_file():
         return candidate
-    raise ConfigError(f"no such config file, and no shipped config of that name "
-                      f"(shipped: {', '.join(shipped_configs())})", source=name)
+    raise ConfigError(f"no such {kind} file, and no shipped {kind} of that name "
+                      f"(shipped: {', '.join(shipped_names)})", source=name)
+
+
+def resolve_config(name: str | Path) -> Path:
+    """A config file, or the shipped config of that name (``maze1``, ``paper/maze1``)."""
+    return _resolve(name, "configs", shipped_configs(), "config")
 
 
 def resolve_maze(name: str | Path) -> Path:
-    """A maze file path as given, or, when no such file exists and it is a relative
-    name (``maze1``, ``maze1.yaml``), the shipped maze of that name."""
-    path = Path(name)
-    if path.exists() or path.is_absolute():
-        return path
-    candidate = shipped("mazes") / (path if path.suffix == ".yaml" else path.with_name(f"{path.name}.yaml"))
-    if candidate.is_file():
-        return candidate
-    names = sorted(p.stem for p in shipped("mazes").glob("*.yaml"))
-    raise ConfigError(f"no such maze file, and no shipped maze of that name (shipped: {', '.join(names)})", source=name)
+    """A maze file, or the shipped maze of that name (``maze1``)."""
+    return _resolve(name, "mazes", sorted(p.stem for p in shipped("mazes").glob("*.yaml")), "maze")
 
 
 def init_examples(directory: str | Path) -> tuple[list[Path], list[Path]]:
