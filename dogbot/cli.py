@@ -144,6 +144,31 @@ def sweep(config_files, seeds, out, workers, settings, generations, scheduler, q
 
 
 @main.command()
+@click.argument("method", type=click.Choice(["random", "qlearning", "ppo"]))
+@click.argument("config_file", required=False, type=click.Path(dir_okay=False), metavar="[CONFIG_FILE|NAME]")
+@click.option("--episodes", type=click.IntRange(min=1),
+              help="Episode budget (default: what the config's evolution could spend, (population + generations x offspring) x trials).")
+@click.option("--seed", type=click.IntRange(min=0), help="Override the config's seed.")
+@click.option("--out", type=click.Path(file_okay=False), help="Run folder (default: runs/<name>-<method>-<seed>-<timestamp>/).")
+@click.option("--resume", type=click.Path(file_okay=False, exists=True), help="Continue the stopped run in this folder.")
+@click.option("--quiet", "-q", is_flag=True, help="Print only the final summary.")
+@domain_errors
+def baseline(method, config_file, episodes, seed, out, resume, quiet) -> None:  # type: ignore[no-untyped-def]
+    """Learn a program with a baseline method on the same maze and noise as evolution.
+
+    random: random 64-entry tables; qlearning: tabular Q-learning over the 64 readings (the gym extra);
+    ppo: Stable-Baselines3 PPO on the CPU (the rl extra). The run folder's best.json is a strict program."""
+    from dogbot.baseline.command import baseline_command
+
+    if (config_file is None) == (resume is None):
+        raise click.UsageError("give a CONFIG_FILE, or --resume DIR (not both)")
+    if resume and (out or seed is not None or episodes is not None):
+        raise click.UsageError("--resume continues a run as it was configured: --out, --seed and --episodes do not apply")
+    baseline_command(method, config_file, episodes=episodes, seed=seed, out=out, resume=resume, quiet=quiet,
+                     echo=click.echo)
+
+
+@main.command()
 @click.argument("directories", metavar="DIR...", nargs=-1, required=True, type=click.Path(file_okay=False, exists=True))
 @click.option("--out", "-o", type=click.Path(dir_okay=False), default="report.md", show_default=True,
               help="Markdown report; the CSV and PNGs go beside it.")

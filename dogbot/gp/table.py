@@ -7,10 +7,15 @@ each distinct table once, and cheap to pickle to worker processes.
 
 The table is built with bit masks rather than 64 tree walks: every node is given
 the set of readings (a 64-bit int) that reach it, so each node is visited once.
+
+The way back, ``table_tokens``, writes any table as a strict program: the
+smallest decision tree of ``IF_NOT`` nodes, so a policy learned as a table (the
+baselines of ``dogbot.baseline``) is a program like any evolved one.
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
 from typing import Final
 
 from deap import gp
@@ -75,6 +80,38 @@ def _fill(tree: gp.PrimitiveTree, i: int, reach: int, table: list[str]) -> int:
         then = masks[0] | masks[1]
     after = _fill(tree, i + 1 + conditions, reach & then, table)
     return _fill(tree, after, reach & ~then, table)
+
+
+def table_tokens(table: Table) -> list[str]:
+    """The smallest strict program of ``IF_NOT`` nodes whose truth table is ``table``, as tokens.
+
+    Exact: every sub-cube of readings (some sensors fixed) gets its smallest tree,
+    the sensor to test first chosen by trying each (3**6 sub-cubes, so cheap). Ties
+    go to the sensor first in SENSORS order, so the result is the same every time.
+    At most 7 levels deep (six tests and an action).
+    """
+    if len(table) != READINGS or any(action not in ACTIONS for action in table):
+        raise ValueError(f"a table has {READINGS} entries, each one of {', '.join(ACTIONS)}")
+
+    @lru_cache(maxsize=None)
+    def smallest(fixed: int, values: int) -> tuple[str, ...]:
+        """The smallest tree for the readings whose bits in ``fixed`` equal ``values``."""
+        actions = {table[i] for i in range(READINGS) if i & fixed == values}
+        if len(actions) == 1:
+            return (actions.pop(),)
+        best: tuple[str, ...] | None = None
+        for bit, sensor in enumerate(SENSORS):
+            mask = 1 << bit
+            if fixed & mask:
+                continue
+            # IF_NOT(sensor, then, else): ``then`` where the sensor reads False.
+            tree = ("IF_NOT", sensor, *smallest(fixed | mask, values), *smallest(fixed | mask, values | mask))
+            if best is None or len(tree) < len(best):
+                best = tree
+        assert best is not None  # a sub-cube with two actions has a free sensor
+        return best
+
+    return list(smallest(0, 0))
 
 
 class TableController:

@@ -1,0 +1,274 @@
+"""A baseline run: a method learns a 64-entry table in rounds, judged as evolution judges its programs.
+
+Every round ends with programs scored on the config's ``evolution.trials``
+episodes (the round's common noise seeds, ``episode_seed(seed, round, trial)``,
+as a generation's). The best by ``selection.rank`` is kept; a program that
+reached the goal in all its trials is a candidate, screened on fresh seeds by
+evolution's own stopping rule (``dogbot.evolve.robustness``), and with
+``evolution.stop_on_success`` the first that passes ends the run, "solved".
+Otherwise the run ends when its episode budget is spent. Episodes count every
+training and scoring episode, not validation: evolution's ``evaluations``.
+The best program then gets its full validation block, as an evolved one does.
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+from dogbot.atomic import write_json
+from dogbot.config import ExperimentConfig, GPConfig, load_config
+from dogbot.errors import ConfigError, DogbotError
+from dogbot.evolve.robustness import StoppingRule, key_json
+from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, validate
+from dogbot.evolve.runfolder import RunFolder
+from dogbot.evolve.scoring import Evaluation, evaluate_key
+from dogbot.evolve.selection import entry_rank_key
+from dogbot.experiment import Experiment, episode_seed
+from dogbot.gp.controller import behaviour_key, controller_for
+from dogbot.gp.primitives import make_pset
+from dogbot.gp.table import Table, table_tokens
+from dogbot.gp.text import to_text
+from dogbot.gp.tokens import from_tokens
+from dogbot.baseline import state as checkpoint
+from dogbot.baseline.state import METHODS, BaselineState
+from dogbot.resources import resolve_config
+from dogbot.viz.run import path_plot
+
+Scored = tuple[Table, Evaluation]
+EndRound = Callable[[int, Sequence[Scored]], bool]
+"""Called by a learner after each round with the episodes it ran and its scored tables; True: stop."""
+
+LEARNING_STREAM = 4  # episode_seed stream of training episodes (0 scoring, 1 confirmation, 2 validation, 3 random programs)
+
+
+class Learner(Protocol):
+    def run(self, state: BaselineState, end_round: EndRound) -> None:
+        """Train in rounds from ``state`` until ``end_round`` says stop or the budget is spent."""
+
+    def to_json(self) -> dict[str, Any] | None:
+        """The state to resume from at a round's end (None: this method cannot resume)."""
+
+
+def round_seeds(config: ExperimentConfig, round_: int) -> list[int]:
+    """The scoring seeds of a round: a generation's."""
+    return [episode_seed(config.seed, round_, t) for t in range(config.evolution.trials)]
+
+
+def score(experiment: Experiment, table: Table, round_: int) -> Scored:
+    return table, evaluate_key(experiment, ("table", table), round_seeds(experiment.config, round_))
+
+
+def make_learner(method: str, experiment: Experiment, state: BaselineState) -> Learner:
+    """The method's learner, resumed from ``state.learner`` when it has one."""
+    if method == "random":
+        from dogbot.baseline.random_tables import RandomTables
+
+        return RandomTables(experiment, state.learner)
+    if method == "qlearning":
+        from dogbot.baseline.qlearning import QLearning
+
+        return QLearning(experiment, state.learner)
+    from dogbot.baseline.ppo import PPOLearner
+
+    return PPOLearner(experiment, state.learner)
+
+
+def nominal_budget(config: ExperimentConfig) -> int:
+    """The episodes evolution's run of this config would spend without a stop, a cache or goal trials:
+    (population + generations x offspring) x trials. The baselines' default, for equal budgets."""
+    gp = config.gp
+    return (gp.population + config.evolution.generations * gp.offspring) * config.evolution.trials
+
+
+def entry(config: ExperimentConfig, table: Table, evaluation: Evaluation, round_: int) -> dict[str, Any]:
+    """A table as evolution's entry: its smallest strict program, tokens and text."""
+    tokens = table_tokens(table)
+    tree = from_tokens(tokens, make_pset("strict"), max(config.gp.max_depth, 7), "table")
+    return {"program": tokens, "text": to_text(tree), "size": len(tree), "generation": round_,
+            "evaluation": evaluation.to_json()}
+
+
+def baseline_config(config: ExperimentConfig) -> ExperimentConfig:
+    """The config as a baseline stores it: strict typing (a table is a strict program), and deep
+    enough for any table's program (7 levels), so best.json loads wherever an evolved one does."""
+    gp = GPConfig.model_validate({**config.gp.model_dump(), "typing": "strict",
+                                  "max_depth": max(config.gp.max_depth, 7)})
+    return config.model_copy(update={"gp": gp, "init": config.init.model_copy(update={"seed_from": []})})
+
+
+@dataclass
+class Handle:
+    folder: RunFolder
+    config: ExperimentConfig
+    experiment: Experiment
+    state: BaselineState
+    new: bool = False
+
+
+def prepare(method: str, config_file: str | Path | None, *, episodes: int | None = None, seed: int | None = None,
+            out: str | Path | None = None, resume: str | Path | None = None) -> Handle:
+    """A new baseline run of ``method`` on a config, or the stopped run in ``resume``."""
+    if resume is not None:
+        folder = RunFolder(Path(resume))
+        config = load_config(folder.config_file)
+        state = checkpoint.load(folder.checkpoint)
+        if state.method != method:
+            raise ConfigError(f"holds a {state.method} run, not {method}", source=folder.path)
+        if state.stopped and state.learner is None and not state.finished:
+            raise ConfigError(f"this {method} run was stopped at {state.episodes} episodes and cannot resume "
+                              "(its learner keeps no state on disk); start it again", source=folder.path)
+        return Handle(folder, config, Experiment.from_config(config, str(folder.config_file)), state)
+    if method not in METHODS:
+        raise ConfigError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}", source="METHOD")
+    assert config_file is not None
+    config_file = resolve_config(config_file)
+    overrides: dict[str, Any] = {} if seed is None else {"seed": seed}
+    config = baseline_config(load_config(config_file, overrides))
+    experiment = Experiment.from_config(config, str(config_file))
+    budget = episodes if episodes is not None else nominal_budget(config)
+    if budget < config.evolution.trials:
+        raise ConfigError(f"{budget} episodes cannot score one program on evolution.trials = "
+                          f"{config.evolution.trials}", source="--episodes")
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    folder = RunFolder(Path(out) if out is not None else Path("runs") / f"{config.name}-{method}-{config.seed}-{stamp}")
+    folder.check_new()
+    state = BaselineState(method=method, budget=budget)
+    try:
+        stored = folder.create(config, experiment.mazes)
+        checkpoint.save(folder.checkpoint, state)
+    except BaseException:
+        folder.discard()
+        raise
+    here = stored.with_mazes([m.source for m in experiment.mazes])
+    return Handle(folder, here, Experiment(here, experiment.maze, experiment.others), state, new=True)
+
+
+Reporter = Callable[[BaselineState, dict[str, Any]], None]
+
+
+def advance(handle: Handle, report: Reporter | None = None) -> BaselineState:
+    """Run rounds until the run is solved or its budget spent; checkpoint after each round.
+    Ctrl-C loses at most the round in progress (a method that cannot resume loses the run)."""
+    state, config = handle.state, handle.config
+    if not state.finished:
+        stopping = StoppingRule(handle.experiment.per_maze(), config.evolution.validation)
+        # The learner's own experiment: a round's scoring never shares a simulator with its training.
+        learner = make_learner(state.method, Experiment.from_config(config), state)
+        started = time.perf_counter()
+        elapsed_before = state.elapsed
+
+        def end_round(episodes: int, scored: Sequence[Scored]) -> bool:
+            row = _close_round(handle, stopping, state, episodes, scored)
+            state.elapsed = elapsed_before + time.perf_counter() - started
+            row["elapsed_s"] = round(state.elapsed, 3)
+            state.log.append(row)
+            state.learner = learner.to_json()
+            if state.solved is None and state.episodes >= state.budget:
+                state.finished = "budget"
+            _save(handle)
+            if report is not None:
+                report(state, row)
+            return bool(state.finished)
+
+        try:
+            learner.run(state, end_round)
+        except KeyboardInterrupt:
+            state.stopped = True
+            _save(handle)
+            raise
+        if not state.finished:  # the learner ran out of budget inside a round
+            state.finished = "budget"
+    state.stopped = False
+    _validate_best(handle)
+    _save(handle)
+    finish(handle)
+    return state
+
+
+def _close_round(handle: Handle, stopping: StoppingRule, state: BaselineState, episodes: int,
+                 scored: Sequence[Scored]) -> dict[str, Any]:
+    config = handle.config
+    rank = config.selection.rank
+    state.episodes += episodes
+    entries = [entry(config, table, evaluation, state.round) for table, evaluation in scored]
+    order = sorted(range(len(entries)), key=lambda i: tuple(-v for v in entry_rank_key(entries[i], rank)))
+    if entries and (state.best is None or entry_rank_key(entries[order[0]], rank) > entry_rank_key(state.best, rank)):
+        state.best = entries[order[0]]
+    if config.evolution.stop_on_success:
+        screened = StoppingRule.screened(state)  # type: ignore[arg-type]
+        for i in order:
+            table, evaluation = scored[i]
+            key = ("table", table)
+            if not evaluation.reached_goal or key in screened:
+                continue
+            screened.add(key)
+            block = stopping.screen(state, key, state.round)  # type: ignore[arg-type]
+            if block is not None:
+                state.solved = {**entries[i], "validation": block, "episodes": state.episodes}
+                state.best = dict(state.solved)
+                state.best.pop("episodes")
+                state.finished = "solved"
+                break
+    fitnesses = [e.fitness for _, e in scored] or [float("nan")]
+    sizes = [e["size"] for e in entries] or [0]
+    row = {"generation": state.round, "evaluations": episodes, "cache_hits": 0,
+           "best": state.best["evaluation"]["fitness"] if state.best else fitnesses[0],
+           "mean": statistics.fmean(fitnesses), "median": statistics.median(fitnesses),
+           "reached_goal": sum(e.reached_goal for _, e in scored), "mean_size": statistics.fmean(sizes),
+           "max_size": max(sizes), "elapsed_s": 0.0}
+    state.round += 1
+    return row
+
+
+def _validate_best(handle: Handle) -> None:
+    """The best program's validation block, as evolution gives its records one (a verdict of
+    the stopping rule with a full block is reused)."""
+    best, settings = handle.state.best, handle.config.evolution.validation
+    if best is None or "validation" in best:
+        return
+    key = behaviour_key(from_tokens(best["program"], make_pset("strict"), 17, "best"), "strict")
+    for verdict in handle.state.validated:
+        if verdict["key"] == key_json(key) and verdict["validation"] is not None:  # type: ignore[arg-type]
+            best["validation"] = verdict["validation"]
+            return
+    result = validate(handle.experiment.per_maze(), key, settings.trials, seed=DEFAULT_VALIDATION_SEED)
+    best["validation"] = result.to_json(settings.min_rate)
+
+
+def _save(handle: Handle) -> None:
+    state, folder = handle.state, handle.folder
+    checkpoint.save(folder.checkpoint, state)
+    folder.write_log(state.log)
+    if state.best is not None:
+        record = folder.record(state.best, handle.config, handle.experiment.maze)
+        record["method"] = state.method
+        record["episodes"] = state.episodes
+        write_json(folder.path / "best.json", record)
+
+
+def finish(handle: Handle) -> None:
+    """The best program's first scoring episode drawn, as evolution draws its best."""
+    best = handle.state.best
+    if best is None:
+        return
+    seed = best["evaluation"]["trials"][0]["seed"]
+    tree = from_tokens(best["program"], make_pset("strict"), 17, "best")
+    result = handle.experiment.run(controller_for(behaviour_key(tree, "strict")), seed)
+    path_plot(handle.experiment.maze, result, handle.folder.path / "best-path.png")
+
+
+def check_extra(method: str) -> None:
+    """A one-line error naming the extra to install, before any folder is made."""
+    import importlib.util
+
+    needs = {"random": [], "qlearning": [("gymnasium", "gym")], "ppo": [("gymnasium", "rl"),
+                                                                      ("stable_baselines3", "rl"), ("torch", "rl")]}
+    for module, extra in needs.get(method, []):
+        if importlib.util.find_spec(module) is None:
+            raise DogbotError(f"dogbot baseline {method} needs {module} (not installed): pip install 'dogbot[{extra}]'")
+

@@ -1,0 +1,77 @@
+"""A baseline run's state between rounds, as JSON (never pickle), written atomically.
+
+The same run folder as evolution's (``dogbot.evolve.runfolder``): config.yaml,
+maze.yaml, log.csv (one row per round, in evolution's columns: ``generation``
+is the round), best.json and checkpoint.json, this state. ``dogbot report``
+tells a baseline's checkpoint from evolution's by its ``format``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import pydantic
+
+from dogbot.atomic import write_json
+from dogbot.errors import ConfigError
+from dogbot.evolve.logrow import LogRow
+from dogbot.validation import Schema, config_error_from, describe, read_json
+
+FORMAT = "dogbot-baseline"
+VERSION = 1
+METHODS = ("random", "qlearning", "ppo")
+
+
+@dataclass
+class BaselineState:
+    method: str
+    budget: int  # training episodes allowed
+    episodes: int = 0  # training episodes run, the candidates' evaluation episodes included (not validation)
+    round: int = 0  # the round to run next
+    learner: dict[str, Any] | None = None  # the method's own state at the last round's end (None: cannot resume)
+    best: dict[str, Any] | None = None  # the best program so far, as an evolution entry
+    solved: dict[str, Any] | None = None  # the entry that passed validation, with the episodes it took
+    finished: str = ""  # "solved", "budget", or "" while it runs
+    stopped: bool = False  # interrupted after this checkpoint, by Ctrl-C
+    elapsed: float = 0.0
+    log: list[dict[str, Any]] = field(default_factory=list)
+    validated: list[dict[str, Any]] = field(default_factory=list)  # the stopping rule's verdicts
+
+
+def save(path: Path, state: BaselineState) -> None:
+    write_json(path, {"format": FORMAT, "version": VERSION, **asdict(state)})
+
+
+def is_baseline(data: Any) -> bool:
+    return isinstance(data, dict) and data.get("format") == FORMAT
+
+
+def load(path: Path) -> BaselineState:
+    data = read_json(path, missing="no checkpoint here: not a run folder, or the run never started")
+    if not is_baseline(data):
+        raise ConfigError(f"expected a {FORMAT} checkpoint, got {describe(data)}", source=path)
+    if data.get("version") != VERSION:
+        raise ConfigError(f"unsupported version {data.get('version')!r}, expected {VERSION}", source=path, key="version")
+    data = {k: v for k, v in data.items() if k not in ("format", "version")}
+    try:
+        _Schema.model_validate(data)
+    except pydantic.ValidationError as error:
+        raise config_error_from(error, path) from None
+    return BaselineState(**data)
+
+
+class _Schema(Schema):
+    method: Literal["random", "qlearning", "ppo"]
+    budget: int = pydantic.Field(ge=1)
+    episodes: int = pydantic.Field(ge=0)
+    round: int = pydantic.Field(ge=0)
+    learner: dict[str, Any] | None
+    best: dict[str, Any] | None
+    solved: dict[str, Any] | None
+    finished: Literal["", "solved", "budget"]
+    stopped: bool
+    elapsed: float = pydantic.Field(ge=0)
+    log: list[LogRow]
+    validated: list[dict[str, Any]]
