@@ -172,12 +172,13 @@ def baseline(method, config_file, episodes, seed, out, resume, quiet) -> None:  
 @click.argument("directories", metavar="DIR...", nargs=-1, required=True, type=click.Path(file_okay=False, exists=True))
 @click.option("--out", "-o", type=click.Path(dir_okay=False), default="report.md", show_default=True,
               help="Markdown report; the CSV and PNGs go beside it.")
+@click.option("--budget", type=click.IntRange(min=1), help="Also count the runs solved within this many episodes (equal budgets).")
 @domain_errors
-def report(directories, out) -> None:  # type: ignore[no-untyped-def]
-    """Compare the runs under DIR... by config: success, Koza's effort, plots."""
+def report(directories, out, budget) -> None:  # type: ignore[no-untyped-def]
+    """Compare the runs under DIR... by config and method: success, Koza's effort, plots."""
     from dogbot.study.report import build_report
 
-    for path in build_report(directories, out, warn=click.echo):
+    for path in build_report(directories, out, warn=click.echo, budget=budget):
         click.echo(f"wrote {path}")
 
 

@@ -11,10 +11,13 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from dogbot.baseline import state as baseline_state
+from dogbot.baseline.run import nominal_budget
 from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError
 from dogbot.evolve import checkpoint
 from dogbot.evolve.runfolder import RunFolder
+from dogbot.validation import read_json
 
 
 @dataclass(frozen=True)
@@ -25,10 +28,23 @@ class RunRecord:
     solved_generation: int | None  # None also for a run that stopped before validation existed
     log: list[dict[str, Any]]  # the checkpoint's log (LogRow fields), one row per generation evaluated
     validation: dict[str, Any] | None = None  # the best program's validation block, if it has one
+    method: str = "gp"  # or a baseline's: random, qlearning, ppo (its rounds are the "generations")
+    budget: int | None = None  # a baseline's episode budget
 
     @property
     def name(self) -> str:
-        return self.config.name or self.folder.name
+        name = self.config.name or self.folder.name
+        return name if self.method == "gp" else f"{name} {self.method}"
+
+    @property
+    def episode_budget(self) -> int:
+        """The episodes the run could spend: a baseline's budget; evolution's nominal one."""
+        return self.budget if self.budget is not None else nominal_budget(self.config)
+
+    @property
+    def solved_episodes(self) -> int | None:
+        """Episodes run up to and including the round or generation that solved it."""
+        return None if self.solved_generation is None else self.episodes_until(self.solved_generation)
 
     @property
     def seed(self) -> int:
@@ -69,6 +85,8 @@ def find_run_folders(directories: Sequence[str | Path]) -> list[Path]:
 
 
 def read_run(folder: Path) -> RunRecord:
+    if baseline_state.is_baseline(read_json(folder / "checkpoint.json")):
+        return _read_baseline(folder)
     state = checkpoint.load(folder / "checkpoint.json")
     config = RunFolder(folder).stored_config()
     # Solved means its best candidate passed validation: a run from before validation
@@ -79,9 +97,20 @@ def read_run(folder: Path) -> RunRecord:
     return RunRecord(folder, config, state.finished, solved, state.log, validation)
 
 
+def _read_baseline(folder: Path) -> RunRecord:
+    state = baseline_state.load(folder / "checkpoint.json")
+    config = RunFolder(folder).stored_config()
+    solved = state.solved["generation"] if state.finished == "solved" and state.solved else None
+    validation = state.best.get("validation") if state.best else None
+    return RunRecord(folder, config, state.finished, solved, state.log, validation, state.method, state.budget)
+
+
 def fingerprint(record: RunRecord) -> str:
     """What makes runs comparable: the resolved config without its seed, its maze path and
     its evaluation section (backend and workers do not change results). The maze's sha256
     stays in: another maze is another group."""
     rest = {k: v for k, v in record.config.to_dict().items() if k not in ("seed", "maze", "evaluation")}
+    rest["method"] = record.method
+    if record.method != "gp":
+        rest["budget"] = record.budget
     return json.dumps(rest, sort_keys=True, default=str)

@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from dogbot.atomic import write_text
+from dogbot.binomial import wilson_interval
 from dogbot.errors import ConfigError
 from dogbot.study.collect import RunRecord, find_run_folders, read_run
 from dogbot.study.manifest import MANIFEST
@@ -31,11 +32,11 @@ from dogbot.words import count
 
 HEADER = ("config", "runs", "solved", "success rate (95 % CI)", "median generations to success",
           "median episodes to success", "E (z = 99 %)", "median best fitness", "passes validation",
-          "median validation rate")
+          "median validation rate", "E in episodes (z = 99 %)", "episode budget")
 
 
 def build_report(directories: Sequence[str], out: str | Path = "report.md",
-                 warn: Callable[[str], object] = print) -> list[Path]:
+                 warn: Callable[[str], object] = print, budget: int | None = None) -> list[Path]:
     """Write the Markdown report, its CSV and PNGs; returns the files written.
     A run folder that cannot be read is reported (``warn`` and in the report) and left out."""
     folders = find_run_folders(directories)
@@ -55,7 +56,7 @@ def build_report(directories: Sequence[str], out: str | Path = "report.md",
     for problem in unreadable:
         warn(f"skipped an unreadable run: {problem}")
     groups = group_runs(records)
-    rows = [summarise(group) for group in groups]
+    rows = [summarise(group, budget=budget) for group in groups]
     out = Path(out)
     curves = {f"{g.label} ({count(len(g.runs), 'run')})": success_curve(g) for g in groups}
     written = [success_figure(curves, out.parent / f"{out.stem}-success.png")]
@@ -67,7 +68,7 @@ def build_report(directories: Sequence[str], out: str | Path = "report.md",
     written += list(pictures.values())
     csv_file = out.with_suffix(".csv")
     write_text(csv_file, to_csv(rows))
-    write_text(out, to_markdown(groups, rows, directories, written[0], pictures, unreadable))
+    write_text(out, to_markdown(groups, rows, directories, written[0], pictures, unreadable, budget))
     return [out, csv_file, *written]
 
 
@@ -81,7 +82,9 @@ def to_csv(rows: Sequence[Row]) -> str:
     return buffer.getvalue()
 
 
-def table_cells(row: Row) -> list[str]:
+def table_cells(row: Row, budget: int | None = None) -> list[str]:
+    """The row's Markdown cells; with ``budget`` also the runs solved within that many episodes
+    (— for a group whose runs could not spend that many)."""
     dash = "—"
     rate = dash
     if row.success_rate is not None:
@@ -91,8 +94,18 @@ def table_cells(row: Row) -> list[str]:
     runs = f"{row.runs}" + (f" (+{row.unfinished} unfinished)" if row.unfinished else "")
     robust = f"{row.robust}/{row.validated}" if row.validated else dash
     median_rate = dash if row.median_validation_rate is None else f"{row.median_validation_rate:.0%}"
-    return [row.config, runs, str(row.solved), rate, _number(row.median_generations), _number(row.median_episodes),
-            effort, _number(row.median_best), robust, median_rate]
+    episodes = row.episode_effort
+    episode_effort = dash if math.isinf(episodes.episodes) else (
+        f"{int(episodes.episodes):,} (e* = {episodes.at:,}, R = {episodes.runs_needed})")
+    cells = [row.config, runs, str(row.solved), rate, _number(row.median_generations), _number(row.median_episodes),
+             effort, _number(row.median_best), robust, median_rate, episode_effort, f"{row.budget:,}"]
+    if budget is not None:
+        within = dash
+        if row.within is not None and row.runs and row.budget >= budget:
+            low, high = wilson_interval(row.within, row.runs)
+            within = f"{row.within}/{row.runs} ({low:.0%}–{high:.0%})"
+        cells.append(within)
+    return cells
 
 
 def _finish_hint(unfinished: Sequence[RunRecord]) -> str:
@@ -109,14 +122,15 @@ def _number(value: float | None) -> str:
 
 
 def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Sequence[str], success_png: Path,
-                pictures: dict[str, Path], unreadable: Sequence[str] = ()) -> str:
+                pictures: dict[str, Path], unreadable: Sequence[str] = (), budget: int | None = None) -> str:
     folders = count(sum(r.runs + r.unfinished for r in rows), "run folder")
     lines = ["# dogbot report", "", f"{folders} under {', '.join(map(str, directories))}.", ""]
     if unreadable:
         lines += [f"**{count(len(unreadable), 'unreadable run folder')}, left out:**", ""]
         lines += [f"- {problem}" for problem in unreadable] + [""]
-    lines += ["| " + " | ".join(HEADER) + " |", "|" + "---|" * len(HEADER)]
-    lines += ["| " + " | ".join(table_cells(row)) + " |" for row in rows]
+    header = HEADER if budget is None else (*HEADER, f"solved within {budget:,} episodes (95 % CI)")
+    lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(table_cells(row, budget)) + " |" for row in rows]
     lines += ["", "Only finished runs are in the numbers. Success rate: solved / finished runs, with the Wilson "
               "score interval. Episodes: log.csv's `evaluations` (cache hits cost none) up to the solving generation. "
               "E: Koza's computational effort, min over i of N(i)·R(z), N(i) = population + i·offspring individuals "
@@ -126,11 +140,17 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "(evolution.stop_on_success and evolution.validation), so runs without it never count as solved. "
               "Passes validation: runs whose best program reaches the goal in at least evolution.validation.min_rate "
               "of its validation episodes, out of the runs whose best program was validated; median validation rate: "
-              "over those best programs. Runs from before validation are flagged below and counted in neither.", ""]
+              "over those best programs. Runs from before validation are flagged below and counted in neither. "
+              "Baselines (`dogbot baseline`; the method follows the config's name): random 64-entry tables, "
+              "tabular Q-learning, PPO; their generations are rounds, and they have no E in individuals. "
+              "E in episodes: Koza's measure with time counted in episodes, min over e of e·R(z), P(e) the share "
+              "of runs solved within e episodes: the same for every method. Episode budget: what a run could "
+              "spend (evolution: (population + generations·offspring)·trials, without its stop, cache or goal "
+              "trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many." if budget else "."), ""]
     for group, row in zip(groups, rows):
-        lines += [f"## {group.label}", "",
-                  f"population {row.population}, offspring {row.offspring}, {row.generations} generations; "
-                  f"seeds {', '.join(str(r.seed) for r in group.runs) or '—'}."]
+        settings = (f"population {row.population}, offspring {row.offspring}, {row.generations} generations"
+                    if group.first.method == "gp" else f"{group.first.method}, {row.budget:,} episodes")
+        lines += [f"## {group.label}", "", f"{settings}; seeds {', '.join(str(r.seed) for r in group.runs) or '—'}."]
         if group.not_validated:
             lines.append(f"**{len(group.not_validated)} run(s) without a validation of their best program** "
                          "(written before validation existed, or stopped before validating), not counted as solved: "

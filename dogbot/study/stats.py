@@ -16,6 +16,31 @@ class Effort:
     runs_needed: int | None  # R(z) at i*
 
 
+@dataclass(frozen=True)
+class EpisodeEffort:
+    """Koza's E measured in episodes: the fewest episodes to spend, in independent runs,
+    to find a solution with probability z. The same measure for GP and the baselines."""
+
+    episodes: float  # math.inf when no run succeeded
+    at: int | None  # e*: the episodes per run where the minimum is reached
+    runs_needed: int | None  # R(z) at e*
+
+
+def episode_effort(solved_episodes: Sequence[int | None], z: float = 0.99) -> EpisodeEffort:
+    """E = min over e of e · R(z, P(e)), P(e) the share of runs solved within e episodes.
+
+    ``solved_episodes`` has one entry per finished run: the episodes it ran up to
+    its solution, or None. Koza's E with time counted in episodes rather than
+    generations: every run must have been allowed the same episode budget."""
+    best = EpisodeEffort(math.inf, None, None)
+    solved = sorted(e for e in solved_episodes if e is not None)
+    for i, episodes in enumerate(solved):
+        r = runs_needed((i + 1) / len(solved_episodes), z)
+        if episodes * r < best.episodes:
+            best = EpisodeEffort(episodes * r, episodes, r)
+    return best
+
+
 def individuals_processed(generation: int, population: int, offspring: int) -> int:
     """Programs evaluated by the end of ``generation``: the initial population, then
     ``offspring`` new ones per generation (Koza's M·(i+1) when both are M)."""

@@ -11,7 +11,7 @@ from typing import Any
 
 from dogbot.binomial import wilson_interval
 from dogbot.study.collect import RunRecord, fingerprint
-from dogbot.study.stats import Effort, cumulative_success, koza_effort
+from dogbot.study.stats import Effort, EpisodeEffort, cumulative_success, episode_effort, koza_effort
 
 
 @dataclass
@@ -67,6 +67,9 @@ class Row:
     robust: int = 0  # runs whose best program passes validation
     validated: int = 0  # runs whose best program was validated (the others predate validation)
     median_validation_rate: float | None = None  # over the validated runs' best programs
+    episode_effort: EpisodeEffort = EpisodeEffort(math.inf, None, None)  # Koza's E in episodes, every method
+    budget: int = 0  # episodes a run could spend (evolution: nominal, without stop, cache or goal trials)
+    within: int | None = None  # runs solved within the report's --budget episodes (None: not asked)
 
     def to_csv(self) -> dict[str, Any]:
         effort = self.effort
@@ -81,6 +84,9 @@ class Row:
             "population": self.population, "offspring": self.offspring, "generations": self.generations,
             "passes_validation": self.robust, "validated": self.validated,
             "median_validation_rate": self.median_validation_rate,
+            "effort_episodes_z99": None if math.isinf(self.episode_effort.episodes) else int(self.episode_effort.episodes),
+            "effort_episodes_at": self.episode_effort.at, "effort_episodes_runs": self.episode_effort.runs_needed,
+            "episode_budget": self.budget, "solved_within_budget": self.within,
         }
 
 
@@ -120,7 +126,8 @@ def _flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
-def summarise(group: Group, z: float = 0.99) -> Row:
+def summarise(group: Group, z: float = 0.99, budget: int | None = None) -> Row:
+    """The group's row; ``budget``: also count the runs solved within that many episodes."""
     runs, solved = group.runs, group.solved
     first = group.first
     solved_at = [r.solved_generation for r in runs]
@@ -138,7 +145,9 @@ def summarise(group: Group, z: float = 0.99) -> Row:
         ci_high=ci[1] if ci else None,
         median_generations=statistics.median(r.solved_generation for r in solved) if solved else None,  # type: ignore[type-var]
         median_episodes=statistics.median(r.episodes_until(r.solved_generation) for r in solved) if solved else None,  # type: ignore[arg-type]
-        effort=koza_effort(solved_at, group.horizon, first.population, first.offspring, z),
+        # Koza's E in individuals is evolution's; every method has it in episodes.
+        effort=koza_effort(solved_at, group.horizon, first.population, first.offspring, z) if first.method == "gp"
+        else Effort(math.inf, None, None),
         median_best=statistics.median(r.final_best for r in runs if r.log) if any(r.log for r in runs) else None,
         population=first.population,
         offspring=first.offspring,
@@ -147,6 +156,9 @@ def summarise(group: Group, z: float = 0.99) -> Row:
         validated=len(group.validated),
         median_validation_rate=statistics.median(r.validation["rate"] for r in group.validated)  # type: ignore[index]
         if group.validated else None,
+        episode_effort=episode_effort([r.solved_episodes for r in runs], z),
+        budget=first.episode_budget,
+        within=None if budget is None else sum(1 for r in solved if r.solved_episodes <= budget),  # type: ignore[operator]
     )
 
 
