@@ -151,9 +151,10 @@ def sweep(config_files, seeds, out, workers, settings, generations, scheduler, q
 @click.option("--seed", type=click.IntRange(min=0), help="Override the config's seed.")
 @click.option("--out", type=click.Path(file_okay=False), help="Run folder (default: runs/<name>-<method>-<seed>-<timestamp>/).")
 @click.option("--resume", type=click.Path(file_okay=False, exists=True), help="Continue the stopped run in this folder.")
+@click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Override a config value, e.g. evolution.trials=5.")
 @click.option("--quiet", "-q", is_flag=True, help="Print only the final summary.")
 @domain_errors
-def baseline(method, config_file, episodes, seed, out, resume, quiet) -> None:  # type: ignore[no-untyped-def]
+def baseline(method, config_file, episodes, seed, out, resume, settings, quiet) -> None:  # type: ignore[no-untyped-def]
     """Learn a program with a baseline method on the same maze and noise as evolution.
 
     random: random 64-entry tables; qlearning: tabular Q-learning over the 64 readings (the gym extra);
@@ -162,10 +163,10 @@ def baseline(method, config_file, episodes, seed, out, resume, quiet) -> None:  
 
     if (config_file is None) == (resume is None):
         raise click.UsageError("give a CONFIG_FILE, or --resume DIR (not both)")
-    if resume and (out or seed is not None or episodes is not None):
-        raise click.UsageError("--resume continues a run as it was configured: --out, --seed and --episodes do not apply")
+    if resume and (out or seed is not None or episodes is not None or settings):
+        raise click.UsageError("--resume continues a run as it was configured: --out, --seed, --episodes and --set do not apply")
     baseline_command(method, config_file, episodes=episodes, seed=seed, out=out, resume=resume, quiet=quiet,
-                     echo=click.echo)
+                     echo=click.echo, settings=settings)
 
 
 @main.command()

@@ -7,7 +7,7 @@ resulting ``Interrupted`` into exit code 130.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from rich.console import Console
@@ -15,6 +15,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from dogbot.baseline.run import advance, check_extra, prepare
 from dogbot.baseline.state import BaselineState
+from dogbot.config import parse_settings
 from dogbot.errors import Interrupted
 from dogbot.evolve.validation import summary as validation_summary
 from dogbot.interrupt import deferred_interrupts
@@ -50,12 +51,15 @@ class RoundReporter:
 
 
 def baseline_command(method: str, config_file: str | None, *, episodes: int | None, seed: int | None,
-                     out: str | None, resume: str | None, quiet: bool, echo: Callable[[str], Any]) -> BaselineState:
+                     out: str | None, resume: str | None, quiet: bool, echo: Callable[[str], Any],
+                     settings: Sequence[str] = ()) -> BaselineState:
     check_extra(method)
+    overrides = parse_settings(settings)
     handle = None
     try:
         with deferred_interrupts():
-            handle = prepare(method, config_file, episodes=episodes, seed=seed, out=out, resume=resume)
+            handle = prepare(method, config_file, episodes=episodes, seed=seed, out=out, resume=resume,
+                             overrides=overrides)
             if quiet:
                 state = advance(handle)
             else:

@@ -24,7 +24,7 @@ from dogbot.baseline.state import BaselineState
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.table import READINGS, Table
 from dogbot.interrupt import check_interrupt
-from dogbot.vocabulary import ACTIONS
+from dogbot.vocabulary import ACTIONS, sensor_index
 
 ALPHA = 0.1
 EPSILON_END = 0.05
@@ -36,7 +36,7 @@ REWARD_SCALE = 1e-3  # fitness in units of its distance weight (cm); the greedy 
 
 def reading_of(observation: np.ndarray) -> int:
     """The 6-bit reading (bit i = SENSORS[i]) of an observation."""
-    return int(observation @ (1 << np.arange(len(observation))))
+    return sensor_index(observation.tolist())
 
 
 class QLearning:

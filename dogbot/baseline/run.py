@@ -111,7 +111,8 @@ class Handle:
 
 
 def prepare(method: str, config_file: str | Path | None, *, episodes: int | None = None, seed: int | None = None,
-            out: str | Path | None = None, resume: str | Path | None = None) -> Handle:
+            out: str | Path | None = None, resume: str | Path | None = None,
+            overrides: dict[str, Any] | None = None) -> Handle:
     """A new baseline run of ``method`` on a config, or the stopped run in ``resume``."""
     if resume is not None:
         folder = RunFolder(Path(resume))
@@ -127,8 +128,10 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
         raise ConfigError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}", source="METHOD")
     assert config_file is not None
     config_file = resolve_config(config_file)
-    overrides: dict[str, Any] = {} if seed is None else {"seed": seed}
-    config = baseline_config(load_config(config_file, overrides))
+    extra = dict(overrides or {})
+    if seed is not None:
+        extra["seed"] = seed
+    config = baseline_config(load_config(config_file, extra))
     experiment = Experiment.from_config(config, str(config_file))
     budget = episodes if episodes is not None else nominal_budget(config)
     if budget < config.evolution.trials:

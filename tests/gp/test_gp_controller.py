@@ -164,3 +164,22 @@ def test_loose_controller_refuses_malformed_tokens():
         LooseController(["IF_NOT", "SL"])
     with pytest.raises(ValueError, match="tokens do not form exactly one program"):
         LooseController(["FORW", "BACK"])
+
+
+def test_any_table_is_written_as_the_smallest_strict_program_with_that_table():
+    import random as _random
+
+    from dogbot.gp.primitives import make_pset
+    from dogbot.gp.table import table_tokens, truth_table
+    from dogbot.gp.tokens import from_tokens
+    from dogbot.vocabulary import ACTIONS
+
+    rng = _random.Random(0)
+    pset = make_pset("strict")
+    for _ in range(30):
+        table = tuple(rng.choice(ACTIONS) for _ in range(64))
+        tree = from_tokens(table_tokens(table), pset, 7, "table")  # 7 levels always suffice
+        assert truth_table(tree) == table
+    assert table_tokens(("FORW",) * 64) == ["FORW"]
+    # SR alone decides: one test, not a tree over all six sensors.
+    assert table_tokens(tuple("LEFT" if i & 2 else "FORW" for i in range(64))) == ["IF_NOT", "SR", "FORW", "LEFT"]

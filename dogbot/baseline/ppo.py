@@ -1,0 +1,84 @@
+"""PPO (Stable-Baselines3, on the CPU) on the Gymnasium environment; its greedy policy is a table.
+
+An MLP policy over the six touch bits, trained on the default reward (the
+paper's fitness at the episode's end, scaled by REWARD_SCALE so that returns
+are near 1), with gamma close to 1 because the reward comes only at the end.
+A round is one rollout of N_STEPS steps; at its end the policy's most likely
+action for each of the 64 readings is the table scored as a generation's
+program. Seeded through SB3 (Python, numpy, torch and the environment) with
+one torch thread, so a seed gives the same run. SB3 saves models with
+cloudpickle, which dogbot never loads from a file, so a stopped PPO run
+cannot resume: it says so, and is started again.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from dogbot.baseline.run import EndRound, score
+from dogbot.baseline.state import BaselineState
+from dogbot.experiment import Experiment
+from dogbot.gp.table import READINGS, Table
+from dogbot.interrupt import check_interrupt
+from dogbot.vocabulary import ACTIONS, SENSORS, sensors_from_index
+
+N_STEPS = 1024
+BATCH_SIZE = 64
+GAMMA = 0.999
+ENT_COEF = 0.01
+REWARD_SCALE = 1e-5
+
+ALL_READINGS = np.array([sensors_from_index(i) for i in range(READINGS)], dtype=np.int8)
+assert ALL_READINGS.shape == (READINGS, len(SENSORS))
+
+
+class PPOLearner:
+    def __init__(self, experiment: Experiment, saved: dict[str, Any] | None):
+        self.experiment = experiment
+
+    def run(self, state: BaselineState, end_round: EndRound) -> None:
+        import torch
+        from stable_baselines3 import PPO
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        from dogbot.envs import MazeEnv
+
+        torch.set_num_threads(1)  # one core, and the same sums every time
+        env = MazeEnv(experiment=self.experiment, reward_scale=REWARD_SCALE)
+        model = PPO("MlpPolicy", env, n_steps=N_STEPS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
+                    seed=self.experiment.config.seed, device="cpu", verbose=0)
+        trials = self.experiment.config.evolution.trials
+        learner = self
+
+        class Rounds(BaseCallback):  # type: ignore[misc]
+            """Counts finished episodes; ends a round at each rollout's end and the run at the budget."""
+
+            def __init__(self) -> None:
+                super().__init__()
+                self.episodes = 0  # in this round
+                self.stop = False
+
+            def _on_step(self) -> bool:
+                check_interrupt()
+                self.episodes += int(np.sum(self.locals["dones"]))
+                return not self.stop and state.episodes + self.episodes + trials < state.budget
+
+            def _on_rollout_end(self) -> None:
+                episodes, self.episodes = self.episodes, 0
+                self.stop = end_round(episodes + trials, [score(learner.experiment, learner.greedy(model), state.round)])
+
+        callback = Rounds()
+        model.learn(total_timesteps=state.budget * self.experiment.config.episode.max_steps + N_STEPS, callback=callback)
+        if not state.finished and callback.episodes:  # the budget ran out inside a rollout: score what was learned
+            episodes, callback.episodes = callback.episodes, 0
+            end_round(episodes + trials, [score(self.experiment, self.greedy(model), state.round)])
+
+    @staticmethod
+    def greedy(model: Any) -> Table:
+        actions, _ = model.predict(ALL_READINGS, deterministic=True)
+        return tuple(ACTIONS[int(a)] for a in actions)
+
+    def to_json(self) -> None:
+        return None

@@ -1,0 +1,102 @@
+"""dogbot baseline: deterministic under a seed, resumable, and a best.json like an evolved one."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+from pathlib import Path
+
+import pytest
+from click.testing import CliRunner
+
+from dogbot.baseline.run import advance, prepare
+from dogbot.cli import main
+
+pytest.importorskip("gymnasium", reason="the gym extra is not installed (pip install 'dogbot[gym]')")
+
+HAS_SB3 = importlib.util.find_spec("stable_baselines3") is not None
+needs_rl = pytest.mark.skipif(not HAS_SB3, reason="the rl extra is not installed (pip install 'dogbot[rl]'): PPO not run")
+
+BUDGETS = {"random": 120, "qlearning": 150, "ppo": 12}
+CUT = {"gp.population": 20, "evolution.validation.trials": 10}  # rounds of 20 random tables; a short validation
+
+
+def outcome(folder: Path) -> dict:
+    """The checkpoint without its clock: what a seed must decide."""
+    data = json.loads((folder / "checkpoint.json").read_text())
+    data.pop("elapsed")
+    for row in data["log"]:
+        row.pop("elapsed_s")
+    return data
+
+
+def run(method: str, out: Path, seed: int = 3, config: str = "maze1") -> Path:
+    advance(prepare(method, config, episodes=BUDGETS[method], seed=seed, out=out, overrides=CUT))
+    return out
+
+
+@pytest.mark.parametrize("method", ["random", "qlearning", pytest.param("ppo", marks=needs_rl)])
+def test_a_seed_gives_the_same_run(method, tmp_path):
+    first, again = run(method, tmp_path / "a"), run(method, tmp_path / "b")
+    assert outcome(first) == outcome(again)
+    assert outcome(first)["episodes"] <= BUDGETS[method]
+    other = run(method, tmp_path / "c", seed=4)
+    assert outcome(other)["log"] != outcome(first)["log"]
+
+
+@pytest.mark.parametrize("method", ["random", "qlearning"])
+def test_a_stopped_run_resumes_exactly(method, tmp_path):
+    whole = run(method, tmp_path / "whole")
+
+    def stop_after_the_first_round(state, row):
+        raise KeyboardInterrupt
+
+    handle = prepare(method, "maze1", episodes=BUDGETS[method], seed=3, out=tmp_path / "cut", overrides=CUT)
+    with pytest.raises(KeyboardInterrupt):
+        advance(handle, stop_after_the_first_round)
+    stopped = outcome(tmp_path / "cut")
+    assert stopped["stopped"] and len(stopped["log"]) == 1 and not stopped["finished"]
+    advance(prepare(method, None, resume=tmp_path / "cut"))
+    assert outcome(tmp_path / "cut") == outcome(whole)
+
+
+@needs_rl
+def test_a_stopped_ppo_run_says_it_cannot_resume(tmp_path):
+    def stop(state, row):
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        advance(prepare("ppo", "maze1", episodes=40, seed=3, out=tmp_path / "p", overrides=CUT), stop)
+    result = CliRunner().invoke(main, ["baseline", "ppo", "--resume", str(tmp_path / "p")])
+    assert result.exit_code == 1
+    assert "cannot resume" in result.output and len(result.output.strip().splitlines()) == 1
+
+
+def test_the_best_program_validates_replays_and_builds_a_brain_image(tmp_path):
+    out = tmp_path / "run"
+    result = CliRunner().invoke(main, ["baseline", "qlearning", "maze1", "--episodes", "150", "--seed", "3",
+                                       "--out", str(out), "--quiet", "--set", "evolution.validation.trials=20"])
+    assert result.exit_code == 0, result.output
+    record = json.loads((out / "best.json").read_text())
+    assert record["method"] == "qlearning" and record["typing"] == "strict"
+    stored = record["validation"]
+    validated = CliRunner().invoke(main, ["validate", str(out / "best.json")])
+    assert validated.exit_code == 0, validated.output
+    assert f"reproduces the record's validation ({stored['successes']}/{stored['trials']})" in validated.output
+    replayed = CliRunner().invoke(main, ["replay", str(out / "best.json")])
+    assert "reproduces the stored episode fitness" in replayed.output, replayed.output
+    built = CliRunner().invoke(main, ["flash-brain", str(out / "best.json"), "--build-only", "--out", str(tmp_path / "b")])
+    assert built.exit_code == 0, built.output
+    assert (tmp_path / "b" / "brain.s19").read_text().startswith("S0")
+    report = CliRunner().invoke(main, ["report", str(out), "--out", str(tmp_path / "report.md")])
+    assert report.exit_code == 0, report.output
+    assert "| maze1 qlearning | 1 |" in (tmp_path / "report.md").read_text()
+
+
+def test_a_missing_extra_is_one_line_naming_it(monkeypatch, tmp_path):
+    real = importlib.util.find_spec
+    monkeypatch.setattr(importlib.util, "find_spec", lambda name, *a: None if name == "stable_baselines3" else real(name, *a))
+    result = CliRunner().invoke(main, ["baseline", "ppo", "maze1", "--out", str(tmp_path / "x")])
+    assert result.exit_code == 1
+    assert result.output.strip() == "Error: dogbot baseline ppo needs stable_baselines3 (not installed): pip install 'dogbot[rl]'"
+    assert not (tmp_path / "x").exists()
