@@ -90,10 +90,11 @@ def _commands(tmp_path: Path, best_json: Path) -> dict[str, list[str]]:
         "sweep": ["sweep", str(REPO / "configs" / "maze1.yaml"), "--seeds", "0", "--out", str(out), "--generations", "0",
                   *SMALL, "-q"],
         "report": ["report", str(best_json.parent), "-o", str(out / "r.md")],
+        "baseline": ["baseline", "random", str(REPO / "configs" / "maze1.yaml"), "--out", str(out), "--episodes", "3", "-q"],
     }
 
 
-@pytest.mark.parametrize("command", ["maze show", "replay", "calibrate", "evolve", "sweep", "report"])
+@pytest.mark.parametrize("command", ["maze show", "replay", "calibrate", "evolve", "sweep", "report", "baseline"])
 def test_an_unwritable_output_folder_is_one_line(tmp_path: Path, best_json: Path, command: str) -> None:
     args = _commands(tmp_path, best_json)[command]
     result = CliRunner().invoke(main, args)
