@@ -28,7 +28,7 @@ import numpy as np
 from dogbot.config import ExperimentConfig
 from dogbot.episode.body import Body, Controller, Referee
 from dogbot.episode.fitness import FitnessFunction, paper_fitness
-from dogbot.episode.runner import EpisodeLimits, EpisodeResult, run_episode
+from dogbot.episode.runner import Episode, EpisodeLimits, EpisodeResult, run_episode
 from dogbot.errors import ConfigError
 from dogbot.maze.freespace import geodesic_distance_field
 from dogbot.maze.loader import load_maze
@@ -174,12 +174,25 @@ class Experiment:
         judged by ``referee`` if any."""
         if body is None:
             body = referee = self.body_for(maze)
+        self._ready(body, seed)
+        return run_episode(controller, body, self.limits(maze), referee=referee, seed=seed, record=record)
+
+    def episode(self, seed: int, *, maze: int = 0, record: bool = True) -> Episode:
+        """The episode ``run`` would run with ``seed`` on maze ``maze``'s body, begun,
+        for a caller that chooses the actions itself (the Gymnasium environment).
+        It ends the same way, step for step; the caller halts the body when it is over."""
+        body = self.body_for(maze)
+        self._ready(body, seed)
+        episode = Episode(body, self.limits(maze), referee=body, record=record)
+        episode.begin(seed)
+        return episode
+
+    def _ready(self, body: Body, seed: int) -> None:
         randomize = self.config.robot.randomize
         if randomize is not None and isinstance(body, MazeSim):
             # The episode's own robot: gait means drawn from its seed (the
             # simulator's noise stream is left as it is).
             body.gait = episode_gait(self.config.robot.gait_model(), randomize.step, randomize.turn, seed)
-        return run_episode(controller, body, self.limits(maze), referee=referee, seed=seed, record=record)
 
     def fitness(self, result: EpisodeResult) -> float:
         if self.score is not None:
