@@ -8,7 +8,7 @@ pulse turns the joint the other way: the two mirrorings cancel and both
 sides move alike in the keyframes' sense.
 
 The servo's internal setpoint moves towards the commanded angle no faster
-than ``speed_rad_s`` (a hobby servo slews at its rated speed, e.g. 0.20 s per
+than ``speed_rad_s`` per physics step (a hobby servo slews at its rated speed, e.g. 0.20 s per
 60 deg); the MuJoCo position actuator pulls the joint to that setpoint with
 its proportional gain, limited to the stall torque (``forcerange``).
 """
@@ -49,6 +49,8 @@ class Servos:
         self._slew = servo.speed_rad_s * settings.timestep
         self.setpoint = self._offset.copy()
         self.target = self._offset.copy()
+        self._delta = np.empty_like(self.setpoint)
+        self._path = np.empty((0, *self.setpoint.shape))
 
     def angles(self, pulses: np.ndarray) -> np.ndarray:
         """Joint angles (rad, 0 = stand, keyframe sense) the servos seek for these pulses."""
@@ -60,10 +62,26 @@ class Servos:
 
     def hold(self, angles: np.ndarray) -> None:
         """Put the setpoints (and targets) at ``angles`` at once: the pose at power-up."""
-        self.setpoint = angles.copy()
+        self.setpoint[:] = angles
         self.target = angles.copy()
 
-    def slew(self) -> np.ndarray:
-        """Advance the setpoints by one physics step; returns them (rad, (4, 3))."""
-        self.setpoint += np.clip(self.target - self.setpoint, -self._slew, self._slew)
-        return self.setpoint
+    def frame_setpoints(self, steps: int) -> np.ndarray:
+        """Advance the setpoints by ``steps`` physics steps; returns each step's, rad, shape (steps, 4, 3).
+
+        Each step is ``setpoint += clip(target - setpoint, -slew, slew)``, done in
+        place (clip as min then max, which is the same for a symmetric band) so that
+        a frame allocates nothing; once a step moves no setpoint, the rest of the
+        frame holds them."""
+        if self._path.shape[0] != steps:
+            self._path = np.empty((steps, *self.setpoint.shape))
+        setpoint, delta, limit = self.setpoint, self._delta, self._slew
+        for step in range(steps):
+            np.subtract(self.target, setpoint, out=delta)
+            np.minimum(delta, limit, out=delta)
+            np.maximum(delta, -limit, out=delta)
+            setpoint += delta
+            if not delta.any():  # (the add above still turns a -0.0 into 0.0, as every step would)
+                self._path[step:] = setpoint
+                break
+            self._path[step] = setpoint
+        return self._path

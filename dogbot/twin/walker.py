@@ -50,6 +50,15 @@ class FrameRecord:
     touching: np.ndarray
 
 
+def _ctrl_view(ctrl: np.ndarray, actuators: np.ndarray) -> np.ndarray:
+    """The leg actuators' controls as a writable (4, 3) view of ``MjData.ctrl``: a frame's
+    ten writes then copy in place instead of scattering through an index array."""
+    first = int(actuators.flat[0])
+    if not np.array_equal(actuators.ravel(), np.arange(first, first + actuators.size)):
+        raise ValueError("the twin's leg actuators must be numbered in LEGS x joints order")
+    return ctrl[first:first + actuators.size].reshape(actuators.shape)
+
+
 class Walker:
     def __init__(self, model: TwinModel, tables: Tables | None = None,
                  on_frame: Callable[[FrameRecord], None] | None = None) -> None:
@@ -66,6 +75,7 @@ class Walker:
         self._foot_index = {int(g): i for i, g in enumerate(model.feet)}
         self._world = {model.floor, *model.walls}
         self._trunk_geoms = {g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == model.trunk}
+        self._ctrl = _ctrl_view(self.data.ctrl, model.actuators)
         self.previous: str | None = None
         self.time = 0.0
         self.fell = False
@@ -121,10 +131,9 @@ class Walker:
         busy = self.boards.frame()
         pulses = self.boards.pulses()
         self.servos.command(pulses)
-        mj, model, data = self.mj, self.model, self.data
-        actuators = self.twin.actuators
-        for _ in range(self.steps_per_frame):
-            data.ctrl[actuators] = self.servos.slew()
+        mj, model, data, ctrl = self.mj, self.model, self.data, self._ctrl
+        for setpoint in self.servos.frame_setpoints(self.steps_per_frame):
+            ctrl[...] = setpoint
             mj.mj_step(model, data)
         self.time += self.steps_per_frame * model.opt.timestep
         if not self.fell and self._fallen():
