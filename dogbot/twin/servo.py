@@ -16,6 +16,7 @@ its proportional gain, limited to the stall torque (``forcerange``).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -46,11 +47,11 @@ class Servos:
         self._zero = stand_pulses()
         trims = np.radians([settings.trim.offsets(leg) for leg in LEGS])
         self._offset = trims + offsets
-        self._slew = servo.speed_rad_s * settings.timestep
         self.setpoint = self._offset.copy()
         self.target = self._offset.copy()
         self._delta = np.empty_like(self.setpoint)
-        self._path = np.empty((0, *self.setpoint.shape))
+        self._high = np.full_like(self.setpoint, servo.speed_rad_s * settings.timestep)  # rad per physics step
+        self._low = -self._high
 
     def angles(self, pulses: np.ndarray) -> np.ndarray:
         """Joint angles (rad, 0 = stand, keyframe sense) the servos seek for these pulses."""
@@ -65,23 +66,21 @@ class Servos:
         self.setpoint[:] = angles
         self.target = angles.copy()
 
-    def frame_setpoints(self, steps: int) -> np.ndarray:
-        """Advance the setpoints by ``steps`` physics steps; returns each step's, rad, shape (steps, 4, 3).
+    def slew(self, steps: int) -> Iterator[np.ndarray]:
+        """Advance the setpoints one physics step at a time, ``steps`` of them, yielding them
+        after each (rad, (4, 3); the same array each time, changed in place).
 
-        Each step is ``setpoint += clip(target - setpoint, -slew, slew)``, done in
-        place (clip as min then max, which is the same for a symmetric band) so that
-        a frame allocates nothing; once a step moves no setpoint, the rest of the
-        frame holds them."""
-        if self._path.shape[0] != steps:
-            self._path = np.empty((steps, *self.setpoint.shape))
-        setpoint, delta, limit = self.setpoint, self._delta, self._slew
+        Each step is ``setpoint += clip(target - setpoint, -slew, slew)``, clip done as
+        min then max against preset bands (the same for a symmetric band), in place, so
+        that a frame allocates nothing; once a step moves no setpoint, the rest hold."""
+        setpoint, delta, high, low = self.setpoint, self._delta, self._high, self._low
         for step in range(steps):
             np.subtract(self.target, setpoint, out=delta)
-            np.minimum(delta, limit, out=delta)
-            np.maximum(delta, -limit, out=delta)
-            setpoint += delta
-            if not delta.any():  # (the add above still turns a -0.0 into 0.0, as every step would)
-                self._path[step:] = setpoint
-                break
-            self._path[step] = setpoint
-        return self._path
+            np.minimum(delta, high, out=delta)
+            np.maximum(delta, low, out=delta)
+            setpoint += delta  # (even a zero step: it turns a -0.0 into 0.0, as the rule does)
+            yield setpoint
+            if not np.count_nonzero(delta):
+                for _ in range(step + 1, steps):
+                    yield setpoint
+                return

@@ -71,7 +71,6 @@ class Walker:
         self.settings = model.settings
         self.steps_per_frame = max(1, round(STEPS_PER_FRAME_S / self.model.opt.timestep))
         self._base_friction = self.model.geom_friction[model.feet].copy()
-        self._feet = set(int(g) for g in model.feet)
         self._foot_index = {int(g): i for i, g in enumerate(model.feet)}
         self._world = {model.floor, *model.walls}
         self._trunk_geoms = {g for g in range(self.model.ngeom) if self.model.geom_bodyid[g] == model.trunk}
@@ -127,54 +126,56 @@ class Walker:
     # -- the boards' and the physics' side ---------------------------------
     def _frame(self) -> bool:
         """One 20 ms frame of the boards and of the physics; True if a board ran (BUSY)."""
-        strokes = self.boards.strokes()
+        watched = self.on_frame is not None
+        strokes = self.boards.strokes() if watched else ()
         busy = self.boards.frame()
         pulses = self.boards.pulses()
         self.servos.command(pulses)
         mj, model, data, ctrl = self.mj, self.model, self.data, self._ctrl
-        for setpoint in self.servos.frame_setpoints(self.steps_per_frame):
+        for setpoint in self.servos.slew(self.steps_per_frame):
             ctrl[...] = setpoint
             mj.mj_step(model, data)
         self.time += self.steps_per_frame * model.opt.timestep
         if not self.fell and self._fallen():
             self.fell = True
-        if self.on_frame is not None:
-            self.on_frame(FrameRecord(self.time, strokes if busy else (None,) * len(LEGS), pulses,
+        if watched:
+            # What only a watcher needs (the strokes, the feet on the floor) is read for it alone.
+            self.on_frame(FrameRecord(self.time, strokes if busy else (None,) * len(LEGS), pulses,  # type: ignore[misc]
                                       self.servos.target.copy(), self._feet_touching()))
         return busy
 
+    def _contacts(self) -> list[list[int]]:
+        """The geom id pairs of this step's contacts (one read of MuJoCo's contact list: a
+        handful of pairs is quicker in Python than in numpy)."""
+        return self.data.contact.geom.tolist()
+
     def _feet_touching(self) -> np.ndarray:
         touching = np.zeros(len(LEGS), dtype=bool)
-        data = self.data
-        for i in range(data.ncon):
-            g1, g2 = data.contact.geom1[i], data.contact.geom2[i]
-            if g1 in self._world and g2 in self._feet:
-                touching[self._foot_index[g2]] = True
-            elif g2 in self._world and g1 in self._feet:
-                touching[self._foot_index[g1]] = True
+        world, foot = self._world, self._foot_index
+        for g1, g2 in self._contacts():
+            if g1 in world and g2 in foot:
+                touching[foot[g2]] = True
+            elif g2 in world and g1 in foot:
+                touching[foot[g1]] = True
         return touching
 
     def _fallen(self) -> bool:
         roll, pitch = self.tilt()
         if max(abs(roll), abs(pitch)) > FALL_TILT_DEG:
             return True
-        data = self.data
-        for i in range(data.ncon):
-            g1, g2 = data.contact.geom1[i], data.contact.geom2[i]
-            if (g1 == self.twin.floor and g2 in self._trunk_geoms) or (g2 == self.twin.floor and g1 in self._trunk_geoms):
-                return True
-        return False
+        floor, trunk = self.twin.floor, self._trunk_geoms
+        return any((g1 == floor and g2 in trunk) or (g2 == floor and g1 in trunk) for g1, g2 in self._contacts())
 
     # -- reading the body --------------------------------------------------
     def pose(self) -> tuple[float, float, float]:
         """Trunk x, y (cm) and heading (rad, counter-clockwise from +x)."""
-        w, x, y, z = self.data.qpos[3:7]
+        w, x, y, z = self.data.qpos[3:7].tolist()  # Python floats: the same doubles, quicker math
         heading = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
         return float(self.data.qpos[0] * 100), float(self.data.qpos[1] * 100), heading
 
     def tilt(self) -> tuple[float, float]:
         """Roll and pitch of the trunk, degrees."""
-        w, x, y, z = self.data.qpos[3:7]
+        w, x, y, z = self.data.qpos[3:7].tolist()  # Python floats: the same doubles, quicker math
         roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
         pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
         return math.degrees(roll), math.degrees(pitch)

@@ -55,4 +55,4 @@ def test_the_frame_setpoints_follow_the_per_step_slew_rule() -> None:
         for _ in range(10):
             reference = reference + np.clip(servos.target - reference, -limit, limit)
             expected.append(reference.copy())
-        assert np.array_equal(servos.frame_setpoints(10), np.array(expected))
+        assert np.array_equal([setpoint.copy() for setpoint in servos.slew(10)], expected)
