@@ -89,9 +89,12 @@ class _Observer:
         roll, pitch = self.walker.tilt()
         self.gait.max_roll_deg = max(self.gait.max_roll_deg, abs(roll))
         self.gait.max_pitch_deg = max(self.gait.max_pitch_deg, abs(pitch))
+        swinging = [leg for leg, stroke in enumerate(record.strokes) if stroke in (AIR_FORWARD, AIR_BACK)]
+        if not swinging:
+            return  # (the foot heights are only asked of legs in an air stroke)
         lift = foot_lift(self.settings, record.commanded)
-        for leg, stroke in enumerate(record.strokes):
-            if stroke in (AIR_FORWARD, AIR_BACK) and lift[leg] >= AIR_LIFT_CM:
+        for leg in swinging:
+            if lift[leg] >= AIR_LIFT_CM:
                 self.gait.air_frames += 1
                 self.gait.dragging_frames += bool(record.touching[leg])
 
