@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -42,60 +43,75 @@ class Tables:
         return sum(keyframe[0] for keyframe in self.keyframes[stroke])
 
 
+Positions = tuple[int, int, int]
+
+
+@lru_cache(maxsize=1024)
+def stroke_frames(keyframes: tuple[Keyframe, ...], start: Positions,
+                  limits: tuple[tuple[int, int], ...]) -> tuple[Positions, ...]:
+    """Each frame's joint positions of a stroke begun at ``start``, as ``legs.s`` interpolates
+    them: each keyframe from where the previous one left the joints, clamped every frame.
+
+    A stroke's frames depend on nothing else, and a gait starts its strokes from a
+    handful of poses, so they are computed once per start, not every frame."""
+    frames_out = []
+    positions = start
+    for frames, *targets in keyframes:
+        begin = positions
+        for k in range(1, frames + 1):
+            positions = tuple(  # type: ignore[assignment]
+                min(max(origin + abs(target - origin) * k // frames if target >= origin
+                        else origin - abs(target - origin) * k // frames, low), high)
+                for origin, target, (low, high) in zip(begin, targets, limits)
+            )
+            frames_out.append(positions)
+    return tuple(frames_out)
+
+
 class LegBoard:
-    """One leg's board: its phase bit, its current keyframe and its joint positions (left-leg frame)."""
+    """One leg's board: its phase bit, its current stroke's frames and its joint positions (left-leg frame)."""
 
     def __init__(self, leg: str, tables: Tables) -> None:
         self.leg = leg
         self.right = LEGS.index(leg) % 2 == 1
         self.tables = tables
+        self._limits = tuple(tuple(limit) for limit in tables.joint_limits)
         self.reset()
 
     def reset(self) -> None:
         """Power-up: the stand pose, the start phase, nothing running."""
-        self.positions = list(self.tables.stand)
+        self.positions: Positions = tuple(self.tables.stand)  # type: ignore[assignment]
         self.phase = self.tables.start_phase[self.leg]
         self.stroke: int | None = None
-        self._queue: list[Keyframe] = []
-        self._start = list(self.positions)
-        self._k = 0
+        self._frames: tuple[Positions, ...] = ()
+        self._next = 0
 
     def take_up(self, code: int) -> None:
         """A latched code, taken up at a frame start (code 3 runs STOP, as in the firmware)."""
         code = STOP if code == INVALID else code
         self.stroke = self.tables.stroke_of(code, self.phase)
         self.phase = self.tables.phase_after(code, self.phase, self.leg)
-        self._queue = list(self.tables.keyframes[self.stroke])
-        self._begin_keyframe()
-
-    def _begin_keyframe(self) -> None:
-        self._start = list(self.positions)
-        self._k = 0
+        keyframes = tuple(tuple(keyframe) for keyframe in self.tables.keyframes[self.stroke])
+        self._frames = stroke_frames(keyframes, self.positions, self._limits)  # type: ignore[arg-type]
+        self._next = 0
 
     @property
     def running(self) -> bool:
-        return bool(self._queue)
+        return self._next < len(self._frames)
 
     def frame(self) -> bool:
         """Advance one 20 ms frame; True if this frame's pulses belong to a stroke (PB0 high)."""
-        if not self._queue:
+        if self._next >= len(self._frames):
             return False
-        frames, *targets = self._queue[0]
-        self._k += 1
-        for joint, (start, target) in enumerate(zip(self._start, targets)):
-            step = abs(target - start) * self._k // frames
-            low, high = self.tables.joint_limits[joint]
-            self.positions[joint] = min(max(start + step if target >= start else start - step, low), high)
-        if self._k >= frames:
-            self._queue.pop(0)
-            self._begin_keyframe()
+        self.positions = self._frames[self._next]
+        self._next += 1
         return True
 
     def pulse_positions(self) -> tuple[int, int, int]:
         """The positions the servos are sent: mirrored (250 - p) on a right leg."""
         if self.right:
             return tuple(POSITION_MAX - p for p in self.positions)  # type: ignore[return-value]
-        return tuple(self.positions)  # type: ignore[return-value]
+        return self.positions
 
 
 class LegBoards:
