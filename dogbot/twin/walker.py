@@ -14,7 +14,8 @@ one frame. ``pose()`` reads the trunk: x, y (cm), heading (rad), and
 
 Every frame is reported to ``on_frame`` (if given) with what the boards sent
 and which feet touched the floor: the gait measurements count dragging
-feet from it, the pictures draw from it.
+feet from it, the pictures draw from it. Without a callback neither the
+strokes nor the feet's contacts are read: only the fall check looks at contacts.
 """
 
 from __future__ import annotations
