@@ -8,7 +8,7 @@ pulse turns the joint the other way: the two mirrorings cancel and both
 sides move alike in the keyframes' sense.
 
 The servo's internal setpoint moves towards the commanded angle no faster
-than ``speed_rad_s`` (a hobby servo slews at its rated speed, e.g. 0.20 s per
+than ``speed_rad_s`` per physics step (a hobby servo slews at its rated speed, e.g. 0.20 s per
 60 deg); the MuJoCo position actuator pulls the joint to that setpoint with
 its proportional gain, limited to the stall torque (``forcerange``).
 """
@@ -16,6 +16,7 @@ its proportional gain, limited to the stall torque (``forcerange``).
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -46,9 +47,11 @@ class Servos:
         self._zero = stand_pulses()
         trims = np.radians([settings.trim.offsets(leg) for leg in LEGS])
         self._offset = trims + offsets
-        self._slew = servo.speed_rad_s * settings.timestep
         self.setpoint = self._offset.copy()
         self.target = self._offset.copy()
+        self._delta = np.empty_like(self.setpoint)
+        self._high = np.full_like(self.setpoint, servo.speed_rad_s * settings.timestep)  # rad per physics step
+        self._low = -self._high
 
     def angles(self, pulses: np.ndarray) -> np.ndarray:
         """Joint angles (rad, 0 = stand, keyframe sense) the servos seek for these pulses."""
@@ -60,10 +63,24 @@ class Servos:
 
     def hold(self, angles: np.ndarray) -> None:
         """Put the setpoints (and targets) at ``angles`` at once: the pose at power-up."""
-        self.setpoint = angles.copy()
+        self.setpoint[:] = angles
         self.target = angles.copy()
 
-    def slew(self) -> np.ndarray:
-        """Advance the setpoints by one physics step; returns them (rad, (4, 3))."""
-        self.setpoint += np.clip(self.target - self.setpoint, -self._slew, self._slew)
-        return self.setpoint
+    def slew(self, steps: int) -> Iterator[np.ndarray]:
+        """Advance the setpoints one physics step at a time, ``steps`` of them, yielding them
+        after each (rad, (4, 3); the same array each time, changed in place).
+
+        Each step is ``setpoint += clip(target - setpoint, -slew, slew)``, clip done as
+        min then max against preset bands (the same for a symmetric band), in place, so
+        that a frame allocates nothing; once a step moves no setpoint, the rest hold."""
+        setpoint, delta, high, low = self.setpoint, self._delta, self._high, self._low
+        for step in range(steps):
+            np.subtract(self.target, setpoint, out=delta)
+            np.minimum(delta, high, out=delta)
+            np.maximum(delta, low, out=delta)
+            setpoint += delta  # (even a zero step: it turns a -0.0 into 0.0, as the rule does)
+            yield setpoint
+            if not np.count_nonzero(delta):
+                for _ in range(step + 1, steps):
+                    yield setpoint
+                return
