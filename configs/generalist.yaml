@@ -1,4 +1,4 @@
-# A generalist: one program for mazes it has never seen (issue 18). Every
+# A generalist: one program for mazes it has never seen. Every
 # generation evaluates every program in 3 perfect mazes drawn afresh from the
 # train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 3
 # for all programs; validation runs in the first 20 test mazes, which no run

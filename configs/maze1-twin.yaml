@@ -1,4 +1,4 @@
-# Maze 1 with the gait the MuJoCo twin predicts (docs/twin.md, issue 17): BACK,
+# Maze 1 with the gait the MuJoCo twin predicts (docs/twin.md): BACK,
 # LEFT and RIGHT as the twin fitted to the paper's FORW walks them,
 #   dogbot twin gaits --cycles 100 --seeds 5 \
 #     --set 'twin.trim.hip_gain={LF: 1.2, RF: 0.8, LH: 1.2, RH: 0.8}' \
