@@ -118,21 +118,27 @@ def _give_up(config: ExperimentConfig, found: int, wanted: int, tried: int, key:
                        "widen the range or relax maze.solvable", key=key)
 
 
-def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
-    """The training mazes of ``generation``: distinct seeds of maze.train, in draw order."""
+def draw_seeds(config: ExperimentConfig, rng: np.random.Generator, count: int, split: str = "train") -> list[int]:
+    """``count`` distinct seeds of the family's ``split`` range ("train" or "test") that it keeps,
+    drawn uniformly by ``rng``, in draw order (generation draws; the Gymnasium environment's resets)."""
     family = _family(config)
-    first, last = family.train
-    rng = np.random.default_rng(np.random.SeedSequence([config.seed, MAZE_STREAM, generation]))
+    first, last = family.train if split == "train" else family.test
     chosen: list[int] = []
     tried = 0
-    while len(chosen) < family.per_generation:
-        if tried >= DRAWS_PER_MAZE * family.per_generation:
-            raise _give_up(config, len(chosen), family.per_generation, tried, "maze.train")
+    while len(chosen) < count:
+        if tried >= DRAWS_PER_MAZE * count:
+            raise _give_up(config, len(chosen), count, tried, f"maze.{split}")
         seed = int(rng.integers(first, last, endpoint=True))
         tried += 1
         if seed not in chosen and kept(config, seed):
             chosen.append(seed)
     return chosen
+
+
+def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
+    """The training mazes of ``generation``: distinct seeds of maze.train, in draw order."""
+    rng = np.random.default_rng(np.random.SeedSequence([config.seed, MAZE_STREAM, generation]))
+    return draw_seeds(config, rng, _family(config).per_generation)
 
 
 def held_out_seeds(config: ExperimentConfig, count: int) -> list[int]:
