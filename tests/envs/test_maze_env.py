@@ -47,15 +47,14 @@ def test_the_environment_passes_gymnasiums_checker():
     check_env(gymnasium.make(ENV_ID, maze="maze1", render_mode="rgb_array").unwrapped)
 
 
-@pytest.mark.parametrize("config", ["maze1", "maze3", "maze2-randomized"])  # Euclidean, geodesic, randomised gait
-def test_the_environment_steps_exactly_as_the_runner_for_random_actions(config):
-    env = gymnasium.make(ENV_ID, config=config)
-    experiment = env.unwrapped.experiment
-    rng = np.random.default_rng(7)
+def assert_steps_as_runner(env, experiment_of, seeds, rng) -> set:
+    """Random action sequences in ``env`` against ``experiment_of(info).run``, step for step;
+    the stop reasons seen."""
     endings = set()
-    for seed in range(12):
+    for seed in seeds:
         actions = random_actions(rng)
-        result = experiment.run(Script([ACTIONS[a] for a in actions]), seed)
+        experiment = experiment_of(env.reset(seed=seed)[1])
+        result = experiment.run(Script([ACTIONS[a] for a in actions]), seed)  # may step env's own body
         observation, info = env.reset(seed=seed)
         assert tuple(bool(s) for s in observation) == result.start.sensors
         total, steps = 0.0, 0
@@ -73,6 +72,14 @@ def test_the_environment_steps_exactly_as_the_runner_for_random_actions(config):
         assert total == info["fitness"] == experiment.fitness(result)
         assert info["terms"] == result.terms()
         endings.add(result.stop_reason)
+    return endings
+
+
+@pytest.mark.parametrize("config", ["maze1", "maze3", "maze2-randomized"])  # Euclidean, geodesic, randomised gait
+def test_the_environment_steps_exactly_as_the_runner_for_random_actions(config):
+    env = gymnasium.make(ENV_ID, config=config)
+    experiment = env.unwrapped.experiment
+    endings = assert_steps_as_runner(env, lambda info: experiment, range(12), np.random.default_rng(7))
     assert {"dead", "time"} <= endings  # both ways of ending were compared
 
 
@@ -157,3 +164,77 @@ def test_mazes_and_configs_by_name_or_path(tmp_path):
     with pytest.raises(ConfigError, match="no shipped maze of that name"):
         experiment_for(maze="maze9")
     assert math.isfinite(MazeEnv(maze="maze3").reset(seed=0)[1]["distance_to_goal"])
+
+
+# -- maze families: every reset draws a maze -----------------------------------
+
+SMALL_FAMILY = {"cols": 3, "rows": [3, 4], "train": [0, 9], "test": [10, 19]}  # no solvable filter: fast draws
+
+
+def family_config(maze=None, **episode):
+    """The generalist config (geodesic fitness; its own family has a solvable filter), optionally
+    with another family and other episode settings."""
+    from dogbot.envs.maze_env import config_for
+
+    config = config_for(maze, config="generalist")
+    return config.model_copy(update={"episode": config.episode.model_copy(update=episode)})
+
+
+def test_a_family_environment_passes_gymnasiums_checker():
+    check_env(gymnasium.make(ENV_ID, config="generalist").unwrapped, skip_render_check=True)
+    check_env(MazeEnv(maze=SMALL_FAMILY, config="maze1", split="test", render_mode="rgb_array"))
+
+
+def test_a_reset_seed_gives_the_family_maze_evolution_would_draw_and_the_same_episode():
+    from gymnasium.utils.seeding import np_random
+
+    from dogbot.evolve.family import draw_seeds
+
+    config = family_config()
+    envs = MazeEnv(config=config), MazeEnv(config=config)
+    actions = random_actions(np.random.default_rng(5), 60)
+    drawn = set()
+    for seed in (0, 1, 2, 0):
+        infos = [env.reset(seed=seed)[1] for env in envs]
+        assert infos[0]["maze_seed"] == infos[1]["maze_seed"] == draw_seeds(config, np_random(seed)[0], 1)[0]
+        assert infos[0]["maze"] == f"gen-{config.family.parameters(infos[0]['maze_seed']).cols}x" \
+            f"{config.family.parameters(infos[0]['maze_seed']).rows}-s{infos[0]['maze_seed']}"
+        drawn.add(infos[0]["maze_seed"])
+        paths = [[env.step(a)[4]["pose"] for a in actions] for env in envs]
+        assert paths[0] == paths[1]
+    assert len(drawn) == 3  # the seed, not the reset's count, picks the maze
+    first = envs[0].experiment  # seed 0's maze, last reset
+    envs[0].reset(seed=1)
+    envs[0].reset(seed=0)
+    assert envs[0].experiment is first  # the maze's experiment (and body) kept, not built again
+
+
+def test_train_and_test_splits_draw_from_their_own_ranges():
+    draws = {}
+    for split in ("train", "test"):
+        env = MazeEnv(maze=SMALL_FAMILY, split=split)
+        env.reset(seed=0)
+        draws[split] = {env.reset()[1]["maze_seed"] for _ in range(30)}  # unseeded: the stream goes on
+    assert draws["train"] <= set(range(0, 10)) and len(draws["train"]) > 5
+    assert draws["test"] <= set(range(10, 20)) and len(draws["test"]) > 5
+    with pytest.raises(ValueError, match="not a maze the family keeps in its test range"):
+        MazeEnv(maze=SMALL_FAMILY, split="test").reset(options={"maze_seed": 3})
+    assert MazeEnv(maze=SMALL_FAMILY, split="test").reset(options={"maze_seed": 13})[1]["maze_seed"] == 13
+    with pytest.raises(ValueError, match="split='test' needs a maze family"):
+        MazeEnv(maze="maze1", split="test")
+
+
+def test_a_family_environment_steps_exactly_as_the_runner_in_the_drawn_maze():
+    from dogbot.experiment import Experiment
+
+    config = family_config(SMALL_FAMILY, steps_per_metre=15)  # short limits, one per maze: "time" endings come
+    env = MazeEnv(config=config)
+    limits = {}
+
+    def fresh_experiment(info):  # built apart from the environment's own cache
+        experiment = Experiment.from_config(config.with_drawn([info["maze_seed"]]))
+        limits[info["maze_seed"]] = experiment.limits().max_steps
+        return experiment
+
+    endings = assert_steps_as_runner(env, fresh_experiment, range(8), np.random.default_rng(11))
+    assert "time" in endings and len(set(limits.values())) > 1  # each maze its own step limit
