@@ -132,6 +132,10 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     if seed is not None:
         extra["seed"] = seed
     config = baseline_config(load_config(config_file, extra))
+    if config.family is not None:
+        # Rounds on each generation's draw, validation in the test mazes: not built yet.
+        raise ConfigError("dogbot baseline does not run on maze families yet (the Gymnasium environment "
+                          "dogbot/Maze-v0 does: config=<this config>)", source=config_file, key="maze")
     experiment = Experiment.from_config(config, str(config_file))
     budget = episodes if episodes is not None else nominal_budget(config)
     if budget < config.evolution.trials:

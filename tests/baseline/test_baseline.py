@@ -100,3 +100,11 @@ def test_a_missing_extra_is_one_line_naming_it(monkeypatch, tmp_path):
     assert result.exit_code == 1
     assert result.output.strip() == "Error: dogbot baseline ppo needs stable_baselines3 (not installed): pip install 'dogbot[rl]'"
     assert not (tmp_path / "x").exists()
+
+
+def test_a_family_config_is_refused_in_one_line(tmp_path):
+    result = CliRunner().invoke(main, ["baseline", "qlearning", "generalist", "--out", str(tmp_path / "x")])
+    assert result.exit_code == 1
+    assert result.output.strip().endswith("generalist.yaml: maze: dogbot baseline does not run on maze families yet "
+                                          "(the Gymnasium environment dogbot/Maze-v0 does: config=<this config>)")
+    assert not (tmp_path / "x").exists()
