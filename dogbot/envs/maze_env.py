@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from functools import lru_cache
 from pathlib import Path
-from typing import Any, Literal, Mapping
+from typing import Any, Literal
 
 import gymnasium as gym
 import numpy as np
@@ -273,8 +274,9 @@ class MazeEnv(gym.Env[np.ndarray, int]):
         assert family is not None
         if chosen is None:
             return draw_seeds(self.config, self.np_random, 1, self.split)[0]
-        first, last = family.train if self.split == "train" else family.test
-        if not (isinstance(chosen, (int, np.integer)) and not isinstance(chosen, bool) and first <= chosen <= last and kept(self.config, chosen)):
+        first, last = family.seeds(self.split)
+        whole = isinstance(chosen, (int, np.integer)) and not isinstance(chosen, bool)
+        if not (whole and first <= chosen <= last and kept(self.config, int(chosen))):
             raise ValueError(f"options['maze_seed']: {chosen!r} is not a maze the family keeps in its "
                              f"{self.split} range ({first}-{last})")
         return int(chosen)

@@ -122,7 +122,7 @@ def draw_seeds(config: ExperimentConfig, rng: np.random.Generator, count: int, s
     """``count`` distinct seeds of the family's ``split`` range ("train" or "test") that it keeps,
     drawn uniformly by ``rng``, in draw order (generation draws; the Gymnasium environment's resets)."""
     family = _family(config)
-    first, last = family.train if split == "train" else family.test
+    first, last = family.seeds(split)
     chosen: list[int] = []
     tried = 0
     while len(chosen) < count:

@@ -109,6 +109,10 @@ class MazeFamily(Schema):
             raise ValueError(f"{option}: {problem}")
         return self
 
+    def seeds(self, split: str) -> tuple[int, int]:
+        """The [first, last] seeds of ``split``: "train" or "test"."""
+        return self.train if split == "train" else self.test
+
     def parameters(self, seed: int) -> MazeParameters:
         """Maze ``seed``'s generator options: its size drawn from the seed when given as a range."""
         rng = np.random.default_rng([SIZE_STREAM, seed])
