@@ -182,7 +182,7 @@ def family_config(maze=None, **episode):
 
 def test_a_family_environment_passes_gymnasiums_checker():
     check_env(gymnasium.make(ENV_ID, config="generalist").unwrapped, skip_render_check=True)
-    check_env(MazeEnv(maze=SMALL_FAMILY, config="maze1", split="test", render_mode="rgb_array"))
+    check_env(gymnasium.make(ENV_ID, maze=SMALL_FAMILY, config="maze1", split="test", render_mode="rgb_array").unwrapped)
 
 
 def test_a_reset_seed_gives_the_family_maze_evolution_would_draw_and_the_same_episode():
