@@ -2,28 +2,35 @@
 
 For each maze: the hand-written reference program (dogbot.evolve.reference) on
 100 fresh validation seeds (target: at least 95 % reach the goal), and 2000
-random programs, one noisy episode each (target: at most 2 %). Also maze 2's
+random programs, one noisy episode each (target: at most 2 %), and the share of
+them that reach the goal in at least 90 % of 30 fresh episodes, the solvers a
+random initial population would already hold. Also maze 2's
 program on maze 1, to show maze 1 asks for more. With --fans DIR it draws each
 reference program's fan (docs/reference-programs.md shows them).
 
-    python benchmarks/bench_reference.py [--fans docs] [--quick]
+    python benchmarks/bench_reference.py [--fans docs] [--set KEY=VALUE]... [--quick]
 
-The last line is the key figure: the worst reference rate and the worst random rate.
+``--set`` changes every maze's config as ``dogbot validate --set`` does, e.g. the
+MuJoCo twin's gait (docs/twin-gait-transition.md).
+
+The last line is the key figure: the worst reference rate, the worst random rate and
+the worst random solver share.
 """
 
 from __future__ import annotations
 
+import argparse
 import time
 from pathlib import Path
 
 from sizes import parse_sizes
 
-from dogbot.config import ExperimentConfig
+from dogbot.config import ExperimentConfig, parse_settings, with_overrides
 from dogbot.evolve.reference import (
     LEFT_ON_CONTACT,
     REFERENCE_PROGRAMS,
     program_key,
-    random_program_rate,
+    random_program_rates,
 )
 from dogbot.evolve.validate_command import fan_panels
 from dogbot.evolve.validation import validate
@@ -33,28 +40,40 @@ from dogbot.viz.fan import fan_plot
 MAZES = Path(__file__).resolve().parents[1] / "mazes"
 
 
+def options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--fans", type=Path, help="folder for reference-<maze>.png")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="change every maze's config, e.g. robot.gait.LEFT.turn=0.56 (repeatable)")
+
+
 def main() -> None:
     args = parse_sizes(__doc__, {"trials": (100, 10, "validation episodes per reference program"),
-                                 "random": (2000, 50, "random programs, one episode each")},
-                       lambda parser: parser.add_argument("--fans", type=Path, help="folder for reference-<maze>.png"))
-    worst_reference, worst_random = 1.0, 0.0
+                                 "random": (2000, 50, "random programs"),
+                                 "episodes": (30, 5, "fresh episodes a random program gets to reach the goal in 90 %")},
+                       options)
+    overrides = parse_settings(args.set)
+    worst_reference, worst_random, worst_solvers = 1.0, 0.0, 0.0
     for name, tokens in sorted(REFERENCE_PROGRAMS.items()):
-        experiment = Experiment.from_config(ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")}))
+        config = ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")})
+        experiment = Experiment.from_config(with_overrides(config, overrides, "--set"))
         started = time.perf_counter()
         result = validate([experiment], program_key(tokens), args.trials, trajectories=args.fans is not None)
         low, high = result.interval
-        rate = random_program_rate(experiment, args.random)
+        rate, solvers = random_program_rates(experiment, args.random, episodes=args.episodes)
         print(f"{name}: reference {result.successes}/{result.trials} ({result.rate:.0%}, 95 % CI {low:.0%}-{high:.0%}),"
-              f" median {result.median_steps} steps; random programs {rate:.2%} of {args.random}"
+              f" median {result.median_steps} steps; random programs {rate:.2%} of {args.random} in one episode,"
+              f" {solvers:.2%} in >= 90 % of {args.episodes}"
               f" ({time.perf_counter() - started:.1f} s)")
         if args.fans is not None:
             args.fans.mkdir(parents=True, exist_ok=True)
             print(f"  wrote {fan_plot(fan_panels([experiment.maze], result), args.fans / f'reference-{name}.png')}")
         worst_reference, worst_random = min(worst_reference, result.rate), max(worst_random, rate)
+        worst_solvers = max(worst_solvers, solvers)
         if name == "maze1":
             other = validate([experiment], program_key(LEFT_ON_CONTACT), args.trials)
             print(f"maze1: maze 2's program (left on every contact) {other.successes}/{other.trials}")
-    print(f"worst reference rate {worst_reference:.0%} (target >= 95 %), worst random rate {worst_random:.2%} (target <= 2 %)")
+    print(f"worst reference rate {worst_reference:.0%} (target >= 95 %), worst random rate {worst_random:.2%} (target <= 2 %),"
+          f" worst random solver share {worst_solvers:.2%}")
 
 
 if __name__ == "__main__":

@@ -22,6 +22,7 @@ the random-program rates on 2000.
 
 from __future__ import annotations
 
+import math
 import random
 from pathlib import Path
 from typing import Any, Final
@@ -103,9 +104,27 @@ def write_reference_programs(folder: str | Path) -> list[Path]:
 def random_program_rate(experiment: Experiment, programs: int, seed: int = 0) -> float:
     """Share of ``programs`` random programs (ramped half-and-half, 2 to 4 levels, as an
     initial population) that reach the goal in one noisy episode each."""
+    return random_program_rates(experiment, programs, episodes=1, seed=seed)[0]
+
+
+def random_program_rates(experiment: Experiment, programs: int, *, episodes: int = 30, min_rate: float = 0.9,
+                         seed: int = 0) -> tuple[float, float]:
+    """For ``programs`` random initial programs (as ``random_program_rate`` draws them): the
+    share that reach the goal in their first noisy episode, and the share that reach it in
+    at least ``min_rate`` of ``episodes`` (a generation-0 solver that would pass validation).
+    A program's episodes stop once it can no longer reach ``min_rate``; its first episode
+    is the one ``random_program_rate`` runs."""
     trees = random_population(make_pset("strict"), programs, 2, 4, random.Random(seed))
-    hits = 0
+    allowed_misses = episodes - math.ceil(min_rate * episodes - 1e-9)
+    first_hits = passes = 0
     for i, tree in enumerate(trees):
-        result = experiment.run(controller_for(behaviour_key(tree, "strict")), episode_seed(seed, 0, i, RANDOM_STREAM), record=False)
-        hits += result.is_goal
-    return hits / programs
+        controller = controller_for(behaviour_key(tree, "strict"))
+        misses = 0
+        for episode in range(episodes):
+            goal = experiment.run(controller, episode_seed(seed, episode, i, RANDOM_STREAM), record=False).is_goal
+            first_hits += goal and episode == 0
+            misses += not goal
+            if misses > allowed_misses:
+                break
+        passes += misses <= allowed_misses
+    return first_hits / programs, passes / programs

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import random
+
 import pytest
 
 from dogbot.config import ExperimentConfig
@@ -15,9 +17,13 @@ from dogbot.evolve.reference import (
     REFERENCE_PROGRAMS,
     program_key,
     random_program_rate,
+    random_program_rates,
 )
 from dogbot.evolve.validation import validate
-from dogbot.experiment import Experiment
+from dogbot.experiment import Experiment, episode_seed
+from dogbot.gp.controller import behaviour_key, controller_for
+from dogbot.gp.population import random_population
+from dogbot.gp.primitives import make_pset
 
 MAZES = Path(__file__).resolve().parents[2] / "mazes"
 TRIALS = 20
@@ -43,6 +49,22 @@ def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
 @pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_random_programs_rarely_reach_the_goal(name: str) -> None:
     assert random_program_rate(experiment(name), 150) <= 0.04
+
+
+def test_random_solver_share_stops_early_without_changing_the_count() -> None:
+    """A program's episodes stop once it cannot reach the rate: the share must be what
+    running every episode of every program gives, and its first episodes the one-episode rate."""
+    # Maze 3 has random programs that reach the goal in 1, 2 and 4 of these 5 episodes,
+    # so a threshold one hit off either way would count differently.
+    maze, programs, episodes, min_rate = experiment("maze3"), 150, 5, 0.4
+    trees = random_population(make_pset("strict"), programs, 2, 4, random.Random(0))
+    goals = [[maze.run(controller_for(behaviour_key(tree, "strict")), episode_seed(0, e, i, 3), record=False).is_goal
+              for e in range(episodes)] for i, tree in enumerate(trees)]
+    first, solvers = random_program_rates(maze, programs, episodes=episodes, min_rate=min_rate)
+    assert first == sum(g[0] for g in goals) / programs == random_program_rate(maze, programs)
+    assert solvers == sum(sum(g) >= 2 for g in goals) / programs
+    # The figure tells programs apart: some pass, some that reached the goal at times do not.
+    assert 0 < solvers < sum(any(g) for g in goals) / programs
 
 
 SHIPPED = Path(__file__).resolve().parents[2] / "programs"
