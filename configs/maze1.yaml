@@ -16,3 +16,10 @@ evolution:
   race: true
 selection:
   rank: success
+# The MuJoCo twin this config's gait was measured on (dogbot.sim.gait,
+# docs/twin.md): trimmed to walk the paper's FORW. Used by --body twin and
+# --port twin only.
+twin:
+  trim:
+    hip_gain: {LF: 1.2, RF: 0.8, LH: 1.2, RH: 0.8}
+    offset_deg: {LF: [-5, 0, 0], RF: [5, 0, 0], LH: [5, 0, 0], RH: [-5, 0, 0]}

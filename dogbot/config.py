@@ -27,7 +27,7 @@ from dogbot.limits import (
     MAX_WORKERS,
 )
 from dogbot.maze.family import MazeFamily
-from dogbot.sim.gait import PAPER_GAIT, GaitModel, Motion
+from dogbot.sim.gait import SHIPPED_GAIT, GaitModel, Motion
 from dogbot.twin.settings import TwinSettings
 from dogbot.validation import Schema, config_error_from, read_yaml
 
@@ -39,16 +39,16 @@ class MotionConfig(Schema):
     turn_sd: float = Field(0.0, ge=0)
 
 
-def _paper_motion(action: str) -> MotionConfig:
-    m = PAPER_GAIT.motions[action]
+def _shipped_motion(action: str) -> MotionConfig:
+    m = SHIPPED_GAIT.motions[action]
     return MotionConfig(step=m.step, turn=m.turn, step_sd=m.step_sd, turn_sd=m.turn_sd)
 
 
 class GaitConfig(Schema):
-    FORW: MotionConfig = _paper_motion("FORW")
-    BACK: MotionConfig = _paper_motion("BACK")
-    LEFT: MotionConfig = _paper_motion("LEFT")
-    RIGHT: MotionConfig = _paper_motion("RIGHT")
+    FORW: MotionConfig = _shipped_motion("FORW")
+    BACK: MotionConfig = _shipped_motion("BACK")
+    LEFT: MotionConfig = _shipped_motion("LEFT")
+    RIGHT: MotionConfig = _shipped_motion("RIGHT")
 
 
 class RandomizeConfig(Schema):

@@ -4,12 +4,14 @@ Each shipped maze is laid out so that a small reactive program reaches the goal
 on nearly every noise seed, while random programs almost never do. The robot
 drifts right (FORW turns about 0.123 rad per 12 cm step, an arc of about 1 m
 radius), so when nothing touches, walking forward hugs the wall on the right;
-the programs turn only on contact:
+the programs turn only on contact, and one LEFT or RIGHT turns about 0.55 rad
+(the twin's gait, dogbot.sim.gait):
 
 - ``wall_follower`` (mazes 1 and 3): a right-wall follower. A wall on the
-  right feeler or the front bar turns it left; a wall on the left feeler alone
-  (a corner to round to the right) turns it right, unless the right bar also
-  touches, where a right turn would only wedge it.
+  right feeler turns it left; a wall along its left bar (it has swung across
+  the corridor) turns it right, back towards the right wall; otherwise it walks
+  on. The front bar alone does not turn it: a front contact slides along the
+  wall, where a 0.55 rad left turn would overshoot.
 - ``left_on_contact`` (maze 2): any front contact turns it left.
 
 They ship as program files (``programs/*.json``, written by
@@ -40,7 +42,7 @@ from dogbot.gp.tokens import from_tokens
 from dogbot.programfile import program_record
 from dogbot.resources import shipped
 
-WALL_FOLLOWER: Final = ["IF_OR", "SR", "TS1", "LEFT", "IF_NOT", "SL", "FORW", "IF_NOT", "TS2", "RIGHT", "LEFT"]
+WALL_FOLLOWER: Final = ["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"]
 LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
 
 REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER}

@@ -25,7 +25,7 @@ from dogbot.hardware.connect import SIM_PORT, open_robot
 from dogbot.hardware.safety import stop_report
 from dogbot.maze.model import Goal, Maze
 from dogbot.robot import Pose
-from dogbot.sim.gait import PAPER_GAIT, GaitModel
+from dogbot.sim.gait import SHIPPED_GAIT, GaitModel
 from dogbot.sim.simulator import MazeSim
 
 Ask = Callable[[str], str]
@@ -64,7 +64,7 @@ def measure(
     *,
     ask: Ask,
     say: Say,
-    gait: GaitModel = PAPER_GAIT,
+    gait: GaitModel = SHIPPED_GAIT,
     seed: int = 0,
 ) -> int:
     """Run ``cycles`` cycles of each behaviour; append one CSV row per cycle. Returns the rows written."""

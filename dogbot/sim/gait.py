@@ -47,14 +47,24 @@ class GaitModel:
         return m.step + m.step_sd * z_step, m.turn + m.turn_sd * z_turn
 
 
-PAPER_GAIT = GaitModel(
+SHIPPED_GAIT = GaitModel(
     {
-        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=0.6, turn_sd=0.03),
-        "BACK": Motion(step=-10.0, turn=0.08, step_sd=0.6, turn_sd=0.03),
-        "LEFT": Motion(step=0.0, turn=0.2618, step_sd=0.5, turn_sd=0.03),
-        "RIGHT": Motion(step=0.0, turn=-0.2618, step_sd=0.5, turn_sd=0.03),
+        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=0.93, turn_sd=0.0377),
+        "BACK": Motion(step=-10.48, turn=0.1237, step_sd=0.67, turn_sd=0.0320),
+        "LEFT": Motion(step=-3.65, turn=0.5536, step_sd=0.96, turn_sd=0.0437),
+        "RIGHT": Motion(step=2.99, turn=-0.5484, step_sd=0.95, turn_sd=0.0467),
     }
 )
-"""Defaults: FORW from the paper; the other behaviours' figures are ours (the paper gives none)."""
+"""Defaults. FORW's means are the paper's one measurement (12 cm, -0.12306 rad per
+cycle). Everything else is the MuJoCo twin's prediction (docs/twin.md), the twin
+trimmed to walk the paper's FORW (``dogbot.twin.settings.PAPER_FIT``), 1000 cycles
+per behaviour on 20 robots (noise seeds: servo offsets, foot friction)::
 
-assert tuple(PAPER_GAIT.motions) == ACTIONS
+    dogbot twin gaits configs/maze1.yaml --cycles 50 --seeds 20
+
+FORW's spread is the twin's too: the paper says its simulator adds random
+variation but gives no figure. ``dogbot calibrate`` replaces all of it with a
+real robot's measurements. The spreads are over all 20 robots' cycles, so they hold
+the robot-to-robot differences as well as the cycle-to-cycle ones."""
+
+assert tuple(SHIPPED_GAIT.motions) == ACTIONS

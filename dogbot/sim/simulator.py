@@ -51,7 +51,7 @@ from dogbot.robot import Observation
 from dogbot.sim.clearance import ClearanceGrid
 from dogbot.sim.drivecalls import ZERO, clear_bias, drive_calls, set_angle, set_position, set_spin, set_velocity
 from dogbot.sim.freemotion import glide
-from dogbot.sim.gait import PAPER_GAIT, GaitModel
+from dogbot.sim.gait import SHIPPED_GAIT, GaitModel
 from dogbot.vocabulary import IDLE, SENSORS
 
 MODEL_VERSION = 3
@@ -98,7 +98,7 @@ class MazeSim(MazeReferee):
     def __init__(
         self,
         maze: Maze,
-        gait: GaitModel = PAPER_GAIT,
+        gait: GaitModel = SHIPPED_GAIT,
         *,
         substeps: int = 8,
         cycle_seconds: float = 0.8,

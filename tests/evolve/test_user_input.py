@@ -15,7 +15,7 @@ import yaml
 from click.testing import CliRunner
 
 from dogbot.cli import main
-from dogbot.sim.gait import PAPER_GAIT
+from dogbot.sim.gait import SHIPPED_GAIT
 
 from .conftest import write_config
 
@@ -51,9 +51,9 @@ def test_one_gait_value_changes_that_value_and_keeps_the_others(tmp_path: Path, 
     result = _evolve(str(config), "--out", str(folder), "--generations", "0", "--workers", "1", "-q", *QUICK, *extra)
     assert result.exit_code == 0, result.output
     stored = yaml.safe_load((folder / "config.yaml").read_text())["robot"]["gait"]
-    assert stored["FORW"] == {"step": 12.0, "turn": -0.16, "step_sd": 0.6, "turn_sd": 0.03}
+    assert stored["FORW"] == {**dataclasses.asdict(SHIPPED_GAIT.motions["FORW"]), "turn": -0.16}
     assert {name: stored[name] for name in ("BACK", "LEFT", "RIGHT")} == {
-        name: dataclasses.asdict(PAPER_GAIT.motions[name]) for name in ("BACK", "LEFT", "RIGHT")}
+        name: dataclasses.asdict(SHIPPED_GAIT.motions[name]) for name in ("BACK", "LEFT", "RIGHT")}
 
 
 @pytest.mark.parametrize("flag", [["--generations", "0"], ["--seed", "3"]])

@@ -18,7 +18,7 @@ from dogbot.maze.model import Goal, Maze
 from dogbot.robot import Pose
 from dogbot.sim import drivecalls
 from dogbot.sim.freemotion import glide
-from dogbot.sim.gait import PAPER_GAIT
+from dogbot.sim.gait import SHIPPED_GAIT
 from dogbot.sim.simulator import MazeSim
 from dogbot.vocabulary import ACTIONS, IDLE
 
@@ -48,7 +48,7 @@ class CountingSim(MazeSim):
 def test_the_free_space_arc_is_the_solver_s_arc():
     # The robot wanders far from the walls of a large open maze.
     maze = Maze("open", "", 1e4, 1e4, (), Pose(5e3, 5e3, 0.3), Goal(1.0, 1.0, 1.0))
-    fast, reference = CountingSim(maze, PAPER_GAIT), MazeSim(maze, PAPER_GAIT, reference=True)
+    fast, reference = CountingSim(maze, SHIPPED_GAIT), MazeSim(maze, SHIPPED_GAIT, reference=True)
     for seed in range(3):
         assert fast.reset(seed) == reference.reset(seed)
         for action in random_actions(seed, 200):
@@ -62,7 +62,7 @@ def test_the_free_space_arc_is_the_solver_s_arc():
 @pytest.mark.parametrize("substeps", [1, 2, 8])
 def test_glide_matches_the_solver_for_any_number_of_substeps(substeps):
     maze = Maze("open", "", 1e3, 1e3, (), Pose(500.0, 500.0, -1.0), Goal(1.0, 1.0, 1.0))
-    sim = MazeSim(maze, PAPER_GAIT, substeps=substeps, reference=True)
+    sim = MazeSim(maze, SHIPPED_GAIT, substeps=substeps, reference=True)
     sim.reset(0)
     for length, turn in [(12.0, -0.12306), (-10.0, 0.08), (0.3, 0.2618), (5.0, 0.0)]:
         x, y = sim.body.position
@@ -95,8 +95,8 @@ def test_every_cycle_judged_contact_free_is_free_in_the_reference_physics():
             else:
                 self.near += 1
 
-    sim = Checked(load_maze(MAZE1), PAPER_GAIT, reference=True)
-    for seed in range(12):
+    sim = Checked(load_maze(MAZE1), SHIPPED_GAIT, reference=True)
+    for seed in range(16):
         sim.reset(seed)
         for action in random_actions(seed, 80):
             sim.step(action)
@@ -107,7 +107,7 @@ def test_near_walls_the_shipped_solver_loop_is_the_reference_bit_for_bit():
     # A corridor 40 cm wide: the robot is always within reach of a wall, so every
     # cycle goes through the solver, here through Chipmunk's C functions directly.
     corridor = Maze("corridor", "", 1000.0, 40.0, (), Pose(100.0, 20.0, 0.0), Goal(990.0, 20.0, 5.0))
-    fast, reference = CountingSim(corridor, PAPER_GAIT), MazeSim(corridor, PAPER_GAIT, reference=True)
+    fast, reference = CountingSim(corridor, SHIPPED_GAIT), MazeSim(corridor, SHIPPED_GAIT, reference=True)
     touched = 0
     for seed in range(3):
         fast.reset(seed), reference.reset(seed)
@@ -124,7 +124,7 @@ def test_shipped_and_reference_episodes_agree_in_maze_1():
     closed-form pose, which differs from the solver's by rounding; a jammed
     corner may amplify that, but the episodes stay the same episodes."""
     maze = load_maze(MAZE1)
-    fast, reference = MazeSim(maze, PAPER_GAIT), MazeSim(maze, PAPER_GAIT, reference=True)
+    fast, reference = MazeSim(maze, SHIPPED_GAIT), MazeSim(maze, SHIPPED_GAIT, reference=True)
     same_sensors = close = 0
     episodes = 20
     for seed in range(episodes):
@@ -146,13 +146,13 @@ def test_a_long_used_simulator_gives_the_trajectories_of_fresh_ones(internals, m
     if not internals:
         monkeypatch.setattr(drivecalls, "_chipmunk", None)
     maze = load_maze(MAZE1)
-    used = MazeSim(maze, PAPER_GAIT)
+    used = MazeSim(maze, SHIPPED_GAIT)
     for seed in range(8):  # a history of episodes ending against walls
         used.reset(seed + 50)
         for action in random_actions(seed + 50, 60):
             used.step(action)
     for seed in range(6):
-        fresh = MazeSim(maze, PAPER_GAIT)
+        fresh = MazeSim(maze, SHIPPED_GAIT)
         actions = random_actions(seed, 80)
         assert used.reset(seed) == fresh.reset(seed)
         assert [used.step(a) for a in actions] == [fresh.step(a) for a in actions]
@@ -161,7 +161,7 @@ def test_a_long_used_simulator_gives_the_trajectories_of_fresh_ones(internals, m
 @pytest.mark.parametrize("reference", [False, True])
 def test_forward_gait_statistics_over_2000_steps_match_the_configured_means(reference):
     maze = Maze("open", "", 1e5, 1e5, (), Pose(5e4, 5e4, 0.0), Goal(1.0, 1.0, 1.0))
-    sim = MazeSim(maze, PAPER_GAIT, reference=reference)
+    sim = MazeSim(maze, SHIPPED_GAIT, reference=reference)
     obs = sim.reset(123)
     turns, lengths = [], []
     for _ in range(2000):
@@ -177,7 +177,7 @@ def test_forward_gait_statistics_over_2000_steps_match_the_configured_means(refe
 def test_without_pymunk_internals_the_public_api_serves(monkeypatch):
     monkeypatch.setattr(drivecalls, "_chipmunk", None)
     corridor = Maze("corridor", "", 1000.0, 40.0, (), Pose(100.0, 20.0, 0.0), Goal(990.0, 20.0, 5.0))
-    plain, reference = MazeSim(corridor, PAPER_GAIT), MazeSim(corridor, PAPER_GAIT, reference=True)
+    plain, reference = MazeSim(corridor, SHIPPED_GAIT), MazeSim(corridor, SHIPPED_GAIT, reference=True)
     assert plain._drive_calls.step is reference._drive_calls.step
     plain.reset(1), reference.reset(1)
     actions = random_actions(1, 40)

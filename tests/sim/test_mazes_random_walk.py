@@ -9,7 +9,7 @@ import pytest
 from dogbot import robot
 from dogbot.maze.loader import load_maze
 from dogbot.maze.shapes import point_distance
-from dogbot.sim.gait import PAPER_GAIT
+from dogbot.sim.gait import SHIPPED_GAIT
 from dogbot.sim.simulator import MazeSim
 from dogbot.vocabulary import ACTIONS
 
@@ -25,7 +25,7 @@ def hull_corners(x, y, heading):
 @pytest.mark.parametrize("maze_file", MAZES, ids=lambda p: p.stem)
 def test_random_walk_stays_in_free_space(maze_file):
     maze = load_maze(maze_file)
-    sim = MazeSim(maze, PAPER_GAIT)
+    sim = MazeSim(maze, SHIPPED_GAIT)
     sim.reset(2024)
     actions = np.random.default_rng(1).integers(0, 4, 10_000)
     radius = maze.wall_thickness / 2

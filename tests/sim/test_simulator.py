@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from dogbot import robot
-from dogbot.sim.gait import PAPER_GAIT
+from dogbot.sim.gait import SHIPPED_GAIT
 from dogbot.sim.simulator import MazeSim
 from dogbot.vocabulary import ACTIONS, SENSORS
 
@@ -65,7 +65,7 @@ def test_pushing_into_wall_at_an_angle_slides_along_it(exact_gait, reference):
 
 def test_same_seed_same_trajectory_other_seed_other_trajectory():
     def trajectory(seed):
-        sim = MazeSim(box_maze(walls=[(250, 0, 250, 300)]), PAPER_GAIT)
+        sim = MazeSim(box_maze(walls=[(250, 0, 250, 300)]), SHIPPED_GAIT)
         sim.reset(seed)
         actions = np.random.default_rng(99).integers(0, 4, 200)
         return [sim.step(ACTIONS[a]) for a in actions]
