@@ -146,7 +146,7 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     folder.check_new()
     state = BaselineState(method=method, budget=budget)
     try:
-        stored = folder.create(config, experiment.mazes)
+        stored = folder.create(config, experiment.mazes, f"dogbot baseline {method}")
         checkpoint.save(folder.checkpoint, state)
     except BaseException:
         folder.discard()

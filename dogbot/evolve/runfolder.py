@@ -48,15 +48,15 @@ class RunFolder:
     def config_file(self) -> Path:
         return self.path / "config.yaml"
 
-    def create(self, config: ExperimentConfig, mazes: Sequence[Maze]) -> ExperimentConfig:
-        """Lay out a new folder; returns the config as stored (maze paths: the copies)."""
+    def create(self, config: ExperimentConfig, mazes: Sequence[Maze], command: str = "dogbot evolve") -> ExperimentConfig:
+        """Lay out a new folder for a run of ``command``; returns the config as stored (maze paths: the copies)."""
         self.check_new()
         make_dir(self.path)
         copies = maze_copies(config)
         for copy, maze in zip(copies, mazes):
             write_bytes(self.path / copy, Path(maze.source).read_bytes())
         stored = config.with_mazes(copies, [m.sha256 for m in mazes])
-        self.write_config(stored)
+        self.write_config(stored, command)
         return stored
 
     def check_new(self) -> None:
@@ -74,12 +74,13 @@ class RunFolder:
         except OSError:
             pass  # not empty (the user's own files), or already gone
 
-    def write_config(self, config: ExperimentConfig) -> None:
-        """config.yaml: the run's resolved config (its mazes: the copies beside it)."""
+    def write_config(self, config: ExperimentConfig, command: str = "dogbot evolve") -> None:
+        """config.yaml: the run's resolved config (its mazes: the copies beside it), headed by
+        the ``command`` that made the run."""
         stored = config.with_mazes(maze_copies(config))
         where = ("the mazes are generated from maze: (a family)" if config.family is not None
                  else "the maze is the copy beside this file")
-        header = f"# Resolved by dogbot evolve: every default filled in; {where}.\n"
+        header = f"# Resolved by {command}: every default filled in; {where}.\n"
         write_text(self.config_file, header + yaml.safe_dump(stored.to_dict(), sort_keys=False))
 
     def save(self, state: RunState, config: ExperimentConfig, maze: Maze) -> None:

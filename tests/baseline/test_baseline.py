@@ -108,3 +108,8 @@ def test_a_family_config_is_refused_in_one_line(tmp_path):
     assert result.output.strip().endswith("generalist.yaml: maze: dogbot baseline does not run on maze families yet "
                                           "(the Gymnasium environment dogbot/Maze-v0 does: config=<this config>)")
     assert not (tmp_path / "x").exists()
+
+
+def test_the_run_folder_config_names_the_command_that_made_it(tmp_path):
+    header = (run("qlearning", tmp_path / "q") / "config.yaml").read_text().splitlines()[0]
+    assert header.startswith("# Resolved by dogbot baseline qlearning: every default filled in")
