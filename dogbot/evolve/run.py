@@ -63,9 +63,11 @@ def prepare(
 
     ``fitness`` scores each episode instead of the config's paper fitness (a
     module-level function when the run has several workers, which import it). The
-    run folder does not record it: resume such a run with the same ``fitness``."""
+    run folder records its name (never the code): a resume must pass the same ``fitness``."""
     if resume is not None:
-        handle = _reopen(RunFolder(Path(resume)), generations)
+        folder = RunFolder(Path(resume))
+        _check_resumed_fitness(folder, fitness)
+        handle = _reopen(folder, generations)
         handle.experiment.score = fitness
         return handle
     assert config_file is not None
@@ -80,6 +82,8 @@ def prepare(
     folder.check_new()  # outside the clean-up below: an existing run is never discarded
     try:
         stored = folder.create(config, experiment.mazes)
+        if fitness is not None:
+            folder.write_fitness_name(fitness_name(fitness))
         folder.save(state, stored, experiment.maze)
     except BaseException:
         folder.discard()  # disk full half way, say: no half-made folder
@@ -90,6 +94,30 @@ def prepare(
     else:
         experiment.score = fitness
     return RunHandle(folder, stored, experiment, state, new=True)
+
+
+def fitness_name(fitness: FitnessFunction) -> str:
+    """How a run folder names a custom fitness: module.qualname."""
+    module = getattr(fitness, "__module__", None) or "?"
+    return f"{module}.{getattr(fitness, '__qualname__', type(fitness).__qualname__)}"
+
+
+def _check_resumed_fitness(folder: RunFolder, fitness: FitnessFunction | None) -> None:
+    """A run goes on with the fitness it began with: a resume that would silently swap it
+    (the CLI, which knows only the config's) is refused in one line."""
+    if not folder.checkpoint.exists() and not folder.config_file.exists():
+        return  # not a run folder: _reopen says so
+    recorded, given = folder.fitness_name(), None if fitness is None else fitness_name(fitness)
+    if recorded == given:
+        return
+    if recorded is None:
+        what = f"this run was started with the config's fitness; resume it without fitness= (got {given})"
+    elif given is None:
+        what = (f"this run was started with the custom fitness {recorded}; resume it from Python with "
+                f"prepare(resume=..., fitness={recorded.rsplit('.', 1)[-1]})")
+    else:
+        what = f"this run was started with the custom fitness {recorded}, not {given}"
+    raise ConfigError(what, source=folder.path, key="fitness")
 
 
 def _check_seed_sources(config: ExperimentConfig, config_file: str | Path) -> None:

@@ -10,6 +10,9 @@
     checkpoint.json     the state to resume from, written atomically every generation
     fitness.png         best / mean / median fitness by generation
     best-path.png       the best program's episode in the maze
+    fitness.txt         only for a custom fitness (the Python API's ``fitness=``): its name,
+                        so that a resume without that function is refused, not silently
+                        continued with the paper's
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from dogbot.programfile import hall_record, program_record
 from dogbot.validation import read_yaml
 
 MAZE_COPY = "maze.yaml"
+FITNESS_NAME = "fitness.txt"
 
 
 @dataclass(frozen=True)
@@ -59,6 +63,15 @@ class RunFolder:
         self.write_config(stored, command)
         return stored
 
+    def write_fitness_name(self, name: str) -> None:
+        """Record that the run scores episodes with the custom fitness ``name`` (module.qualname)."""
+        write_text(self.path / FITNESS_NAME, name + "\n")
+
+    def fitness_name(self) -> str | None:
+        """The custom fitness the run was started with, or None for the config's (the paper's)."""
+        path = self.path / FITNESS_NAME
+        return path.read_text().strip() if path.exists() else None
+
     def check_new(self) -> None:
         """Refuse a folder that holds a run already (before anything is written into it)."""
         if self.checkpoint.exists():
@@ -67,7 +80,7 @@ class RunFolder:
     def discard(self) -> None:
         """Undo ``create`` for a run that failed to start: remove the files a new run
         writes, then the folder if nothing else is in it (never anything else)."""
-        for name in (MAZE_COPY, "config.yaml", "checkpoint.json", "log.csv", "best.json", "hall_of_fame.json"):
+        for name in (MAZE_COPY, "config.yaml", FITNESS_NAME, "checkpoint.json", "log.csv", "best.json", "hall_of_fame.json"):
             (self.path / name).unlink(missing_ok=True)
         try:
             self.path.rmdir()
