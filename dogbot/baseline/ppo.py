@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from dogbot.baseline.run import EndRound, score
+from dogbot.baseline.run import EndRound, score, training_env
 from dogbot.baseline.state import BaselineState
 from dogbot.experiment import Experiment
 from dogbot.gp.table import READINGS, Table
@@ -43,10 +43,8 @@ class PPOLearner:
         from stable_baselines3 import PPO
         from stable_baselines3.common.callbacks import BaseCallback
 
-        from dogbot.envs import MazeEnv
-
         torch.set_num_threads(1)  # one core, and the same sums every time
-        env = MazeEnv(experiment=self.experiment, reward_scale=REWARD_SCALE)
+        env = training_env(self.experiment, REWARD_SCALE)
         model = PPO("MlpPolicy", env, n_steps=N_STEPS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
                     seed=self.experiment.config.seed, device="cpu", verbose=0)
         trials = self.experiment.config.evolution.trials

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from dogbot.baseline.run import LEARNING_STREAM, EndRound, score
+from dogbot.baseline.run import LEARNING_STREAM, EndRound, score, training_env
 from dogbot.baseline.state import BaselineState
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.table import READINGS, Table
@@ -41,10 +41,8 @@ def reading_of(observation: np.ndarray) -> int:
 
 class QLearning:
     def __init__(self, experiment: Experiment, saved: dict[str, Any] | None):
-        from dogbot.envs import MazeEnv
-
         self.experiment = experiment
-        self.env = MazeEnv(experiment=experiment, reward_scale=REWARD_SCALE)
+        self.env = training_env(experiment, REWARD_SCALE)
         self.q = np.zeros((READINGS, len(ACTIONS)))
         self.rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([experiment.config.seed, STREAM])))
         if saved is not None:

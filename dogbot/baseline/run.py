@@ -9,6 +9,11 @@ evolution's own stopping rule (``dogbot.evolve.robustness``), and with
 Otherwise the run ends when its episode budget is spent. Episodes count every
 training and scoring episode, not validation: evolution's ``evaluations``.
 The best program then gets its full validation block, as an evolved one does.
+
+On a maze family the learners train in the family's training mazes (the
+Gymnasium environment draws one per episode), round r is scored in the mazes
+generation r of evolution would draw, and validation runs in the family's test
+mazes, as for an evolved program.
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ from typing import Any, Protocol
 from dogbot.atomic import write_json
 from dogbot.config import ExperimentConfig, GPConfig, load_config
 from dogbot.errors import ConfigError, DogbotError
+from dogbot.evolve.family import (entry_experiment, generation_experiment, generation_seeds, min_mazes, run_experiment,
+                                  validation_experiments)
 from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, validate
 from dogbot.evolve.runfolder import RunFolder
@@ -59,8 +66,34 @@ def round_seeds(config: ExperimentConfig, round_: int) -> list[int]:
     return [episode_seed(config.seed, round_, t) for t in range(config.evolution.trials)]
 
 
+_ROUND: dict[int, tuple[int, Experiment]] = {}  # id(run experiment) -> (round, its draw): the last round's
+
+
+def round_experiment(experiment: Experiment, round_: int) -> Experiment:
+    """Where round ``round_`` is scored: the run's mazes, or a family's draw for that generation
+    (built once per round, however many tables the round scores)."""
+    if experiment.config.family is None:
+        return experiment
+    cached = _ROUND.get(id(experiment))
+    if cached is None or cached[0] != round_:
+        _ROUND.clear()  # one run per process at a time
+        cached = _ROUND[id(experiment)] = (round_, generation_experiment(experiment, round_))
+    return cached[1]
+
+
 def score(experiment: Experiment, table: Table, round_: int) -> Scored:
-    return table, evaluate_key(experiment, ("table", table), round_seeds(experiment.config, round_))
+    scoring = round_experiment(experiment, round_)
+    return table, evaluate_key(scoring, ("table", table), round_seeds(experiment.config, round_))
+
+
+def training_env(experiment: Experiment, reward_scale: float):  # type: ignore[no-untyped-def]
+    """The Gymnasium environment a learner trains in: the run's mazes, or for a family one of
+    its training mazes per episode (drawn from the reset's seed)."""
+    from dogbot.envs import MazeEnv
+
+    if experiment.config.family is not None:
+        return MazeEnv(config=experiment.config, reward_scale=reward_scale)
+    return MazeEnv(experiment=experiment, reward_scale=reward_scale)
 
 
 def make_learner(method: str, experiment: Experiment, state: BaselineState) -> Learner:
@@ -85,12 +118,16 @@ def nominal_budget(config: ExperimentConfig) -> int:
     return (gp.population + config.evolution.generations * gp.offspring) * config.evolution.trials
 
 
-def entry(config: ExperimentConfig, table: Table, evaluation: Evaluation, round_: int) -> dict[str, Any]:
+def entry(config: ExperimentConfig, table: Table, evaluation: Evaluation, round_: int,
+          mazes: Sequence[int] | None = None) -> dict[str, Any]:
     """A table as evolution's entry: its smallest strict program, tokens and text."""
     tokens = table_tokens(table)
     tree = from_tokens(tokens, make_pset("strict"), max(config.gp.max_depth, 7), "table")
-    return {"program": tokens, "text": to_text(tree), "size": len(tree), "generation": round_,
-            "evaluation": evaluation.to_json()}
+    record = {"program": tokens, "text": to_text(tree), "size": len(tree), "generation": round_,
+              "evaluation": evaluation.to_json()}
+    if config.family is not None:
+        record["mazes"] = list(mazes or ())  # the trials' mazes: the round's draw
+    return record
 
 
 def baseline_config(config: ExperimentConfig) -> ExperimentConfig:
@@ -123,7 +160,7 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
         if state.stopped and state.learner is None and not state.finished:
             raise ConfigError(f"this {method} run was stopped at {state.episodes} episodes and cannot resume "
                               "(its learner keeps no state on disk); start it again", source=folder.path)
-        return Handle(folder, config, Experiment.from_config(config, str(folder.config_file)), state)
+        return Handle(folder, config, run_experiment(config, str(folder.config_file)), state)
     if method not in METHODS:
         raise ConfigError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}", source="METHOD")
     assert config_file is not None
@@ -132,11 +169,7 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     if seed is not None:
         extra["seed"] = seed
     config = baseline_config(load_config(config_file, extra))
-    if config.family is not None:
-        # Rounds on each generation's draw, validation in the test mazes: not built yet.
-        raise ConfigError("dogbot baseline does not run on maze families yet (the Gymnasium environment "
-                          "dogbot/Maze-v0 does: config=<this config>)", source=config_file, key="maze")
-    experiment = Experiment.from_config(config, str(config_file))
+    experiment = run_experiment(config, str(config_file))  # a family: generation 0's draw
     budget = episodes if episodes is not None else nominal_budget(config)
     if budget < config.evolution.trials:
         raise ConfigError(f"{budget} episodes cannot score one program on evolution.trials = "
@@ -151,6 +184,8 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     except BaseException:
         folder.discard()
         raise
+    if config.family is not None:  # its experiment keeps the draw, which the stored config leaves out
+        return Handle(folder, stored, experiment, state, new=True)
     here = stored.with_mazes([m.source for m in experiment.mazes])
     return Handle(folder, here, Experiment(here, experiment.maze, experiment.others), state, new=True)
 
@@ -163,9 +198,10 @@ def advance(handle: Handle, report: Reporter | None = None) -> BaselineState:
     Ctrl-C loses at most the round in progress (a method that cannot resume loses the run)."""
     state, config = handle.state, handle.config
     if not state.finished:
-        stopping = StoppingRule(handle.experiment.per_maze(), config.evolution.validation)
+        stopping = StoppingRule(validation_experiments(handle.experiment), config.evolution.validation,
+                                min_mazes(config))
         # The learner's own experiment: a round's scoring never shares a simulator with its training.
-        learner = make_learner(state.method, Experiment.from_config(config), state)
+        learner = make_learner(state.method, run_experiment(config), state)
         started = time.perf_counter()
         elapsed_before = state.elapsed
 
@@ -202,7 +238,8 @@ def _close_round(handle: Handle, stopping: StoppingRule, state: BaselineState, e
     config = handle.config
     rank = config.selection.rank
     state.episodes += episodes
-    entries = [entry(config, table, evaluation, state.round) for table, evaluation in scored]
+    mazes = generation_seeds(config, state.round) if config.family is not None else None
+    entries = [entry(config, table, evaluation, state.round, mazes) for table, evaluation in scored]
     order = sorted(range(len(entries)), key=lambda i: tuple(-v for v in entry_rank_key(entries[i], rank)))
     if entries and (state.best is None or entry_rank_key(entries[order[0]], rank) > entry_rank_key(state.best, rank)):
         state.best = entries[order[0]]
@@ -243,8 +280,8 @@ def _validate_best(handle: Handle) -> None:
         if verdict["key"] == key_json(key) and verdict["validation"] is not None:  # type: ignore[arg-type]
             best["validation"] = verdict["validation"]
             return
-    result = validate(handle.experiment.per_maze(), key, settings.trials, seed=DEFAULT_VALIDATION_SEED)
-    best["validation"] = result.to_json(settings.min_rate)
+    result = validate(validation_experiments(handle.experiment), key, settings.trials, seed=DEFAULT_VALIDATION_SEED)
+    best["validation"] = result.to_json(settings.min_rate, min_mazes(handle.config))
 
 
 def _save(handle: Handle) -> None:
@@ -265,8 +302,9 @@ def finish(handle: Handle) -> None:
         return
     seed = best["evaluation"]["trials"][0]["seed"]
     tree = from_tokens(best["program"], make_pset("strict"), 17, "best")
-    result = handle.experiment.run(controller_for(behaviour_key(tree, "strict")), seed)
-    path_plot(handle.experiment.maze, result, handle.folder.path / "best-path.png")
+    experiment = entry_experiment(handle.config, best) if handle.config.family is not None else handle.experiment
+    result = experiment.run(controller_for(behaviour_key(tree, "strict")), seed)
+    path_plot(experiment.maze, result, handle.folder.path / "best-path.png")
 
 
 def check_extra(method: str) -> None:

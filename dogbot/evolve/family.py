@@ -189,6 +189,20 @@ def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = 
     return Experiment.from_config(config.with_drawn(held_out_seeds(config, count)), body_kind=body_kind).per_maze()
 
 
+def validation_experiments(experiment: Experiment) -> list[Experiment]:
+    """Where a run's programs are validated: each of its mazes on its own; for a maze family,
+    its first ``evolution.validation.mazes`` test mazes."""
+    config = experiment.config
+    if config.family is not None:
+        return held_out_experiments(config, config.evolution.validation.mazes)
+    return experiment.per_maze()
+
+
+def min_mazes(config: ExperimentConfig) -> float | None:
+    """A maze family's share of test mazes a program must pass (None: every maze, as for files)."""
+    return config.evolution.validation.min_mazes if config.family is not None else None
+
+
 @dataclass(frozen=True)
 class Rejection:
     """Of ``tried`` layouts, those the family's ``solvable`` filter rejects."""

@@ -32,7 +32,7 @@ from deap import gp
 
 from dogbot.evolve.backends import Evaluator
 from dogbot.evolve.checkpoint import RunState
-from dogbot.evolve.family import generation_experiment, held_out_experiments
+from dogbot.evolve.family import generation_experiment, min_mazes, validation_experiments
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.novelty import NoveltyArchive, novelty_order
 from dogbot.evolve.racing import evaluate_generation
@@ -75,10 +75,7 @@ class Evolution:
         """Where validation runs: every maze of the run, each on its own; for a maze
         family, its first ``evolution.validation.mazes`` test mazes (drawn once, when needed)."""
         if self._validation is None:
-            if self.config.family is not None:
-                self._validation = held_out_experiments(self.config, self.config.evolution.validation.mazes)
-            else:
-                self._validation = self.experiment.per_maze()
+            self._validation = validation_experiments(self.experiment)
         return self._validation
 
     @property
@@ -90,7 +87,7 @@ class Evolution:
     @property
     def min_mazes(self) -> float | None:
         """A maze family's share of test mazes to pass (None: every maze, as for files)."""
-        return self.config.evolution.validation.min_mazes if self.config.family is not None else None
+        return min_mazes(self.config)
 
     def generation_experiment(self, generation: int) -> Experiment:
         """The experiment generation ``generation`` is evaluated in (a family's draw)."""

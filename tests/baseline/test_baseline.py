@@ -102,12 +102,32 @@ def test_a_missing_extra_is_one_line_naming_it(monkeypatch, tmp_path):
     assert not (tmp_path / "x").exists()
 
 
-def test_a_family_config_is_refused_in_one_line(tmp_path):
-    result = CliRunner().invoke(main, ["baseline", "qlearning", "generalist", "--out", str(tmp_path / "x")])
-    assert result.exit_code == 1
-    assert result.output.strip().endswith("generalist.yaml: maze: dogbot baseline does not run on maze families yet "
-                                          "(the Gymnasium environment dogbot/Maze-v0 does: config=<this config>)")
-    assert not (tmp_path / "x").exists()
+@pytest.mark.parametrize("method", ["random", "qlearning"])
+def test_a_family_run_scores_each_round_in_its_draw_and_validates_in_the_test_mazes(method, tmp_path):
+    """On a maze family: the same run for a seed, every round's program scored in the mazes
+    evolution's generation of that number draws, and best.json validated in the test mazes,
+    which validate reproduces."""
+    from dogbot.config import load_config
+    from dogbot.evolve.family import generation_seeds
+    from dogbot.evolve.validate_command import validate_command
+
+    from ..evolve.test_family import family_config
+
+    config = family_config(tmp_path)
+    budgets = {"random": 42, "qlearning": 150}
+    first, again = tmp_path / "a", tmp_path / "b"
+    for out in (first, again):
+        advance(prepare(method, config, episodes=budgets[method], seed=3, out=out, overrides={"gp.population": 7}))
+    assert outcome(first) == outcome(again)
+    state = json.loads((first / "checkpoint.json").read_text())
+    stored = load_config(first / "config.yaml")
+    assert state["best"]["mazes"] == generation_seeds(stored, state["best"]["generation"])
+    best = json.loads((first / "best.json").read_text())
+    assert best["maze"]["seeds"] == state["best"]["mazes"]
+    assert len(best["validation"]["mazes"]) == best["validation"]["family"]["mazes"] == stored.evolution.validation.mazes == 3
+    lines: list[str] = []
+    validate_command(str(first / "best.json"), echo=lines.append)
+    assert lines[-1].startswith("reproduces the record's validation (")
 
 
 def test_the_run_folder_config_names_the_command_that_made_it(tmp_path):
