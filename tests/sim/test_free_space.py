@@ -169,9 +169,11 @@ def test_forward_gait_statistics_over_2000_steps_match_the_configured_means(refe
         turns.append(new.heading - obs.heading)
         lengths.append(math.hypot(new.x - obs.x, new.y - obs.y))
         obs = new
-    assert np.mean(turns) == pytest.approx(-0.12306, rel=0.05)
-    assert np.mean(lengths) == pytest.approx(12.0, rel=0.05)
-    assert np.std(turns) == pytest.approx(0.03, rel=0.15)  # the spread is really drawn
+    forw = SHIPPED_GAIT.motions["FORW"]
+    assert (forw.step, forw.turn) == (12.0, -0.12306)  # the paper's measurement
+    assert np.mean(turns) == pytest.approx(forw.turn, rel=0.05)
+    assert np.mean(lengths) == pytest.approx(forw.step, rel=0.05)
+    assert np.std(turns) == pytest.approx(forw.turn_sd, rel=0.15)  # the spread is really drawn
 
 
 def test_without_pymunk_internals_the_public_api_serves(monkeypatch):
