@@ -146,7 +146,7 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "of its validation episodes, out of the runs whose best program was validated; median validation rate: "
               "over those best programs. Runs from before validation are flagged below and counted in neither. "
               "Search: GP, or random search (selection.method: random: fresh random programs every generation, the "
-              "same evaluation budget), the yardstick a GP config is read against. Median test mazes passed: for a "
+              "same evaluation budget), the yardstick a GP config is read against, or the baseline's method. Median test mazes passed: for a "
               "maze family, the share of its unseen test mazes in which the best program passes validation "
               "(evolution.validation.mazes, min_rate), median over the runs. "
               "Baselines (`dogbot baseline`; the method follows the config's name): random 64-entry tables, "

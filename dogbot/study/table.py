@@ -67,7 +67,7 @@ class Row:
     robust: int = 0  # runs whose best program passes validation
     validated: int = 0  # runs whose best program was validated (the others predate validation)
     median_validation_rate: float | None = None  # over the validated runs' best programs
-    search: str = "GP"  # or "random search" (selection.method: random), the yardstick
+    search: str = "GP"  # or "random search" (selection.method: random), the yardstick, or a baseline's name
     median_maze_share: float | None = None  # a maze family: the share of test mazes passed, median over runs
     episode_effort: EpisodeEffort = EpisodeEffort(math.inf, None, None)  # Koza's E in episodes, every method
     budget: int = 0  # episodes a run could spend (evolution: nominal, without stop, cache or goal trials)
@@ -129,6 +129,16 @@ def _flatten(data: dict[str, Any], prefix: str = "") -> dict[str, Any]:
     return flat
 
 
+BASELINE_NAMES = {"random": "random tables", "qlearning": "Q-learning", "ppo": "PPO"}
+
+
+def search_name(method: str, selection: str) -> str:
+    """What searched: GP, random search (evolution's ``selection.method: random``), or a baseline."""
+    if method != "gp":
+        return BASELINE_NAMES.get(method, method)
+    return "random search" if selection == "random" else "GP"
+
+
 def summarise(group: Group, z: float = 0.99, budget: int | None = None) -> Row:
     """The group's row; ``budget``: also count the runs solved within that many episodes."""
     runs, solved = group.runs, group.solved
@@ -160,7 +170,7 @@ def summarise(group: Group, z: float = 0.99, budget: int | None = None) -> Row:
         validated=len(group.validated),
         median_validation_rate=statistics.median(r.validation["rate"] for r in group.validated)  # type: ignore[index]
         if group.validated else None,
-        search="random search" if first.config.selection.method == "random" else "GP",
+        search=search_name(first.method, first.config.selection.method),
         median_maze_share=statistics.median(shares) if shares else None,
         episode_effort=episode_effort([r.solved_episodes for r in runs], z),
         budget=first.episode_budget,

@@ -90,7 +90,8 @@ def test_the_best_program_validates_replays_and_builds_a_brain_image(tmp_path):
     assert (tmp_path / "b" / "brain.s19").read_text().startswith("S0")
     report = CliRunner().invoke(main, ["report", str(out), "--out", str(tmp_path / "report.md")])
     assert report.exit_code == 0, report.output
-    assert "| maze1 qlearning | 1 |" in (tmp_path / "report.md").read_text()
+    row = next(line for line in (tmp_path / "report.md").read_text().splitlines() if line.startswith("| maze1 qlearning | 1 |"))
+    assert "| Q-learning |" in row and "| GP |" not in row  # the search column names the method
 
 
 def test_a_missing_extra_is_one_line_naming_it(monkeypatch, tmp_path):
