@@ -5,16 +5,17 @@
 # ever trains on, and passes when the program reaches the goal in 90 % of 10
 # fresh episodes in at least 90 % of them (dogbot validate BEST --family).
 #
-# FIRST GUESS: these settings are not tuned yet. The gait that decides which
-# layouts a reactive program can solve changes with the MuJoCo twin (LEFT,
-# RIGHT and BACK), so the search settings, the step budget and the solvable
-# filter are to be measured again after it (benchmarks/bench_mazes.py,
-# benchmarks/bench_generalist.py) before the 20-seed figures are taken.
+# FIRST GUESS: these settings are not tuned yet. They were chosen under the
+# old guessed gait. With the twin's gait (now the default) the solvable filter
+# still rejects 3 of 200 layouts (benchmarks/bench_mazes.py), and the new wall
+# follower (dogbot validate maze1-wall-follower --family generalist --mazes 20
+# --trials 10) passes in 17 of the first 20 test mazes (mean rate 94 %).
+# The search settings are still to be tuned, and the 20-seed figures taken.
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
 # successful episodes took a median of 31 steps per metre and up to 213. In
-# the first 20 test mazes (10 episodes each, today's gait) it passes (90 %)
+# the first 20 test mazes (10 episodes each, the old wall follower and gait) it passes (90 %)
 # in 8 at 100 per metre, 10 at 150, 12 at 200, and 10 at a flat 500 or 14 at
 # a flat 800 steps (mean rates 78-88 %). Solvable: only layouts the wall
 # follower or left-on-contact solve in 2 of 4 probe episodes are kept, which
