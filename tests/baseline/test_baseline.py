@@ -115,7 +115,7 @@ def test_a_family_run_scores_each_round_in_its_draw_and_validates_in_the_test_ma
     from ..evolve.test_family import family_config
 
     config = family_config(tmp_path)
-    budgets = {"random": 42, "qlearning": 150}
+    budgets = {"random": 42, "qlearning": 40}  # one round each: the family paths, not learning
     first, again = tmp_path / "a", tmp_path / "b"
     for out in (first, again):
         advance(prepare(method, config, episodes=budgets[method], seed=3, out=out, overrides={"gp.population": 7}))
