@@ -66,7 +66,7 @@ def round_seeds(config: ExperimentConfig, round_: int) -> list[int]:
     return [episode_seed(config.seed, round_, t) for t in range(config.evolution.trials)]
 
 
-_ROUND: dict[int, tuple[int, Experiment]] = {}  # id(run experiment) -> (round, its draw): the last round's
+_LAST_ROUND: list[tuple[Experiment, int, Experiment]] = []  # (run experiment, round, its draw): the last one built
 
 
 def round_experiment(experiment: Experiment, round_: int) -> Experiment:
@@ -74,11 +74,10 @@ def round_experiment(experiment: Experiment, round_: int) -> Experiment:
     (built once per round, however many tables the round scores)."""
     if experiment.config.family is None:
         return experiment
-    cached = _ROUND.get(id(experiment))
-    if cached is None or cached[0] != round_:
-        _ROUND.clear()  # one run per process at a time
-        cached = _ROUND[id(experiment)] = (round_, generation_experiment(experiment, round_))
-    return cached[1]
+    # Held by reference and compared by identity: an id() could be reused by a later run's experiment.
+    if not _LAST_ROUND or _LAST_ROUND[0][0] is not experiment or _LAST_ROUND[0][1] != round_:
+        _LAST_ROUND[:] = [(experiment, round_, generation_experiment(experiment, round_))]
+    return _LAST_ROUND[0][2]
 
 
 def score(experiment: Experiment, table: Table, round_: int) -> Scored:
