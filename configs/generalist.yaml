@@ -1,16 +1,20 @@
 # A generalist: one program for mazes it has never seen. Every
-# generation evaluates every program in 3 perfect mazes drawn afresh from the
-# train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 3
+# generation evaluates every program in 2 perfect mazes drawn afresh from the
+# train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 2
 # for all programs; validation runs in the first 20 test mazes, which no run
 # ever trains on, and passes when the program reaches the goal in 90 % of 10
 # fresh episodes in at least 90 % of them (dogbot validate BEST --family).
 #
-# FIRST GUESS: these settings are not tuned yet. They were chosen under the
-# old guessed gait. With the twin's gait (now the default) the solvable filter
-# still rejects 3 of 200 layouts (benchmarks/bench_mazes.py), and the new wall
-# follower (dogbot validate maze1-wall-follower --family generalist --mazes 20
-# --trials 10) passes in 17 of the first 20 test mazes (mean rate 94 %).
-# The search settings are still to be tuned, and the 20-seed figures taken.
+# Why 400 programs, 2 mazes and 12 generations: the programs that generalise
+# are right-wall followers of three rules (left on the right feeler, right on
+# the left feeler or left bar, else forward), about 0.1 % of random programs.
+# A population of 400 holds one in about a third of seeds and 400 offspring a
+# generation breed more; 2 mazes instead of 3 pay for them. The first guess
+# (200 programs, 3 mazes, 30 generations) passed 7 of 20 test mazes in its one
+# run (seed 0). These settings give the figures in README.md
+# ("Generalisation"): GP and random search, each winner also in 100 test mazes.
+# They miss the target (15 of 20 seeds at 90 of 100 test mazes), and random
+# search does as well as GP: still to be tuned.
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
@@ -29,7 +33,7 @@ maze:
   cell: 70
   train: [0, 999999]
   test: [1000000, 1999999]
-  per_generation: 3
+  per_generation: 2
   solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
 episode:
   max_steps: 800
@@ -37,12 +41,12 @@ episode:
 fitness:
   distance_metric: geodesic
 gp:
-  population: 200
+  population: 400
   parents: 100
-  offspring: 200
+  offspring: 400
   elite: 10
 evolution:
-  generations: 30
+  generations: 12
   trials: 1
   goal_trials: 3
   race: true
