@@ -19,6 +19,7 @@ import numpy as np
 
 from dogbot.baseline.run import EndRound, score, training_env
 from dogbot.baseline.state import BaselineState
+from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment
 from dogbot.gp.table import READINGS, Table
 from dogbot.interrupt import check_interrupt
@@ -37,6 +38,7 @@ assert ALL_READINGS.shape == (READINGS, len(SENSORS))
 class PPOLearner:
     def __init__(self, experiment: Experiment, saved: dict[str, Any] | None):
         self.experiment = experiment
+        self.rounds = GenerationDraws(experiment)  # where each round is scored
 
     def run(self, state: BaselineState, end_round: EndRound) -> None:
         import torch
@@ -65,13 +67,13 @@ class PPOLearner:
 
             def _on_rollout_end(self) -> None:
                 episodes, self.episodes = self.episodes, 0
-                self.stop = end_round(episodes + trials, [score(learner.experiment, learner.greedy(model), state.round)])
+                self.stop = end_round(episodes + trials, [score(learner.rounds, learner.greedy(model), state.round)])
 
         callback = Rounds()
         model.learn(total_timesteps=state.budget * self.experiment.config.episode.max_steps + N_STEPS, callback=callback)
         if not state.finished and callback.episodes:  # the budget ran out inside a rollout: score what was learned
             episodes, callback.episodes = callback.episodes, 0
-            end_round(episodes + trials, [score(self.experiment, self.greedy(model), state.round)])
+            end_round(episodes + trials, [score(self.rounds, self.greedy(model), state.round)])
 
     @staticmethod
     def greedy(model: Any) -> Table:

@@ -21,6 +21,7 @@ import numpy as np
 
 from dogbot.baseline.run import LEARNING_STREAM, EndRound, score, training_env
 from dogbot.baseline.state import BaselineState
+from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.table import READINGS, Table
 from dogbot.interrupt import check_interrupt
@@ -42,6 +43,7 @@ def reading_of(observation: np.ndarray) -> int:
 class QLearning:
     def __init__(self, experiment: Experiment, saved: dict[str, Any] | None):
         self.experiment = experiment
+        self.rounds = GenerationDraws(experiment)  # where each round is scored
         self.env = training_env(experiment, REWARD_SCALE)
         self.q = np.zeros((READINGS, len(ACTIONS)))
         self.rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([experiment.config.seed, STREAM])))
@@ -65,7 +67,7 @@ class QLearning:
             for k in range(episodes):
                 check_interrupt()
                 self.episode(episode_seed(seed, state.round, k, LEARNING_STREAM), self.epsilon(state.episodes + k, state.budget))
-            if end_round(episodes + trials, [score(self.experiment, self.greedy(), state.round)]):
+            if end_round(episodes + trials, [score(self.rounds, self.greedy(), state.round)]):
                 return
 
     def episode(self, noise_seed: int, epsilon: float) -> None:

@@ -14,6 +14,7 @@ import numpy as np
 
 from dogbot.baseline.run import EndRound, score
 from dogbot.baseline.state import BaselineState
+from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment
 from dogbot.gp.table import READINGS
 from dogbot.interrupt import check_interrupt
@@ -25,6 +26,7 @@ STREAM = 101  # SeedSequence key of this method's generator
 class RandomTables:
     def __init__(self, experiment: Experiment, saved: dict[str, Any] | None):
         self.experiment = experiment
+        self.rounds = GenerationDraws(experiment)  # where each round is scored
         self.rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([experiment.config.seed, STREAM])))
         if saved is not None:
             self.rng.bit_generator.state = saved["rng"]
@@ -39,7 +41,7 @@ class RandomTables:
             for _ in range(tables):
                 check_interrupt()
                 table = tuple(ACTIONS[i] for i in self.rng.integers(len(ACTIONS), size=READINGS))
-                scored.append(score(self.experiment, table, state.round))
+                scored.append(score(self.rounds, table, state.round))
             if end_round(tables * trials, scored):
                 return
 

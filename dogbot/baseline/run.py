@@ -28,7 +28,7 @@ from typing import Any, Protocol
 from dogbot.atomic import write_json
 from dogbot.config import ExperimentConfig, GPConfig, load_config
 from dogbot.errors import ConfigError, DogbotError
-from dogbot.evolve.family import (entry_experiment, generation_experiment, generation_seeds, min_mazes, run_experiment,
+from dogbot.evolve.family import (GenerationDraws, entry_experiment, generation_seeds, min_mazes, run_experiment,
                                   validation_experiments)
 from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, validate
@@ -66,23 +66,10 @@ def round_seeds(config: ExperimentConfig, round_: int) -> list[int]:
     return [episode_seed(config.seed, round_, t) for t in range(config.evolution.trials)]
 
 
-_LAST_ROUND: list[tuple[Experiment, int, Experiment]] = []  # (run experiment, round, its draw): the last one built
-
-
-def round_experiment(experiment: Experiment, round_: int) -> Experiment:
-    """Where round ``round_`` is scored: the run's mazes, or a family's draw for that generation
-    (built once per round, however many tables the round scores)."""
-    if experiment.config.family is None:
-        return experiment
-    # Held by reference and compared by identity: an id() could be reused by a later run's experiment.
-    if not _LAST_ROUND or _LAST_ROUND[0][0] is not experiment or _LAST_ROUND[0][1] != round_:
-        _LAST_ROUND[:] = [(experiment, round_, generation_experiment(experiment, round_))]
-    return _LAST_ROUND[0][2]
-
-
-def score(experiment: Experiment, table: Table, round_: int) -> Scored:
-    scoring = round_experiment(experiment, round_)
-    return table, evaluate_key(scoring, ("table", table), round_seeds(experiment.config, round_))
+def score(rounds: GenerationDraws, table: Table, round_: int) -> Scored:
+    """A table scored on round ``round_``'s seeds, in the mazes generation ``round_`` of evolution
+    is evaluated in (``rounds``: the run's draws)."""
+    return table, evaluate_key(rounds(round_), ("table", table), round_seeds(rounds.experiment.config, round_))
 
 
 def training_env(experiment: Experiment, reward_scale: float):  # type: ignore[no-untyped-def]

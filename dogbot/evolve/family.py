@@ -165,6 +165,20 @@ def generation_experiment(experiment: Experiment, generation: int) -> Experiment
     return drawn
 
 
+class GenerationDraws:
+    """``generation_experiment`` for one run, keeping the last draw: a family's draw is built once
+    per generation (or baseline round), however many programs that generation scores."""
+
+    def __init__(self, experiment: Experiment) -> None:
+        self.experiment = experiment
+        self._last: tuple[int, Experiment] | None = None
+
+    def __call__(self, generation: int) -> Experiment:
+        if self._last is None or self._last[0] != generation:
+            self._last = (generation, generation_experiment(self.experiment, generation))
+        return self._last[1]
+
+
 def run_experiment(config: ExperimentConfig, source: str | None = None) -> Experiment:
     """The experiment a run is made for: its mazes, or for a family generation 0's draw
     (each generation then draws its own: ``generation_experiment``)."""

@@ -32,7 +32,7 @@ from deap import gp
 
 from dogbot.evolve.backends import Evaluator
 from dogbot.evolve.checkpoint import RunState
-from dogbot.evolve.family import generation_experiment, min_mazes, validation_experiments
+from dogbot.evolve.family import GenerationDraws, min_mazes, validation_experiments
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.novelty import NoveltyArchive, novelty_order
 from dogbot.evolve.racing import evaluate_generation
@@ -65,7 +65,7 @@ class Evolution:
         self.pset = make_pset(self.config.gp.typing)
         self._stopping: StoppingRule | None = None
         self._validation: list[Experiment] | None = None
-        self._generation: tuple[int, Experiment] | None = None  # the last generation's experiment
+        self._draws = GenerationDraws(experiment)
         # Trees and keys carried from one generation to the next (see _parsed).
         self._known: dict[tuple[str, ...], tuple[gp.PrimitiveTree, BehaviourKey]] = {}
         self._bred: dict[tuple[str, ...], gp.PrimitiveTree] = {}
@@ -91,9 +91,7 @@ class Evolution:
 
     def generation_experiment(self, generation: int) -> Experiment:
         """The experiment generation ``generation`` is evaluated in (a family's draw)."""
-        if self._generation is None or self._generation[0] != generation:
-            self._generation = (generation, generation_experiment(self.experiment, generation))
-        return self._generation[1]
+        return self._draws(generation)
 
     def key_of(self, tokens: list[str]) -> tuple[str, tuple[str, ...]]:
         return behaviour_key(self.tree(tokens), self.config.gp.typing)
