@@ -306,10 +306,14 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
 @click.option("--family", metavar="CONFIG", help="Validate in this maze family's unseen test mazes (a config file or shipped name).")
 @click.option("--mazes", "test_mazes", type=click.IntRange(min=1),
               help="With a maze family: how many test mazes (default: its evolution.validation.mazes).")
+@click.option("--skip-mazes", type=click.IntRange(min=0), default=0,
+              help="With a maze family: leave out its first N test mazes, e.g. the run's evolution.validation.mazes, "
+                   "where its winner was chosen (default 0).")
 @click.option("--body", "body_kind", type=click.Choice(BODIES), default=SIM, show_default=True,
               help="Run the episodes in the pymunk simulator or on the MuJoCo twin (the 'twin' extra).")
 @domain_errors
-def validate(best, program, config_file, trials, mazes, settings, out, workers, family, test_mazes, body_kind) -> None:  # type: ignore[no-untyped-def]
+def validate(best, program, config_file, trials, mazes, settings, out, workers, family, test_mazes, skip_mazes,
+             body_kind) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing.
 
     BEST is a best.json, hall_of_fame.json#N (entries counted from 0), a run folder or a shipped
@@ -321,7 +325,8 @@ def validate(best, program, config_file, trials, mazes, settings, out, workers, 
     if (program is None) != (config_file is None):
         raise click.UsageError("--program and --config CONFIG go together (a program file carries its own config)")
     validate_command(best, program=program, config_file=config_file, trials=trials, mazes=mazes, settings=settings,
-                     out=out, workers=workers, family=family, test_mazes=test_mazes, body_kind=body_kind,
+                     out=out, workers=workers, family=family, test_mazes=test_mazes, skip_mazes=skip_mazes,
+                     body_kind=body_kind,
                      echo=click.echo)
 
 

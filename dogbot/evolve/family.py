@@ -141,18 +141,20 @@ def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
     return draw_seeds(config, rng, _family(config).per_generation)
 
 
-def held_out_seeds(config: ExperimentConfig, count: int) -> list[int]:
-    """The first ``count`` seeds of maze.test that the family keeps."""
+def held_out_seeds(config: ExperimentConfig, count: int, skip: int = 0) -> list[int]:
+    """The first ``count`` seeds of maze.test that the family keeps, after its first ``skip``
+    (the test mazes a run's validation gate chose its winner on are not unseen by that winner)."""
     first, last = _family(config).test
+    wanted = skip + count
     chosen: list[int] = []
     seed = first
-    while len(chosen) < count:
-        if seed > last or seed - first >= DRAWS_PER_MAZE * count:
-            raise _give_up(config, len(chosen), count, seed - first, "maze.test")
+    while len(chosen) < wanted:
+        if seed > last or seed - first >= DRAWS_PER_MAZE * wanted:
+            raise _give_up(config, len(chosen), wanted, seed - first, "maze.test")
         if kept(config, seed):
             chosen.append(seed)
         seed += 1
-    return chosen
+    return chosen[skip:]
 
 
 def generation_experiment(experiment: Experiment, generation: int) -> Experiment:
@@ -198,9 +200,11 @@ def entry_experiment(config: ExperimentConfig, entry: dict[str, Any]) -> Experim
     return Experiment.from_config(config.with_drawn(entry["mazes"]))
 
 
-def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = SIM) -> list[Experiment]:
-    """One single-maze experiment per test maze (validation reports each maze), on ``body_kind``."""
-    return Experiment.from_config(config.with_drawn(held_out_seeds(config, count)), body_kind=body_kind).per_maze()
+def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = SIM, skip: int = 0) -> list[Experiment]:
+    """One single-maze experiment per test maze (validation reports each maze), on ``body_kind``;
+    the ``count`` kept test mazes after the first ``skip``."""
+    seeds = held_out_seeds(config, count, skip)
+    return Experiment.from_config(config.with_drawn(seeds), body_kind=body_kind).per_maze()
 
 
 def validation_experiments(experiment: Experiment) -> list[Experiment]:

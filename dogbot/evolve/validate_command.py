@@ -43,6 +43,7 @@ def validate_command(
     workers: int | None = None,
     family: str | None = None,
     test_mazes: int | None = None,
+    skip_mazes: int = 0,
     body_kind: str = SIM,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
@@ -69,10 +70,12 @@ def validate_command(
     if family is not None or loaded.config.family is not None:
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
-        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind)
+        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes)
     else:
         if test_mazes is not None:
             raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")
+        if skip_mazes:
+            raise UsageError("skips a maze family's test mazes: give --family CONFIG", source="--skip-mazes")
         config = loaded.maze_config(mazes)
         config = with_overrides(config, overrides, "--set") if overrides else config
         # Every maze, each on its own.
@@ -81,7 +84,8 @@ def validate_command(
     n = trials or settings_.trials
     key = behaviour_key(loaded.tree, loaded.record["typing"])
     changed = ", ".join(f"{k}={v}" for k, v in overrides.items())
-    where = f" in {len(experiments)} test mazes ({config.family.describe()})" if config.family else ""
+    after = f" after the first {skip_mazes}" if skip_mazes else ""
+    where = f" in {len(experiments)} test mazes{after} ({config.family.describe()})" if config.family else ""
     on = " on the MuJoCo twin" if body_kind == TWIN else ""
     echo(f"validating {label}{on}: {n} fresh episodes per maze{where}" + (f", with {changed}" if changed else ""))
     with deferred_interrupts():
@@ -92,7 +96,7 @@ def validate_command(
         for line in family_lines(result, settings_.min_rate, settings_.min_mazes, _row):
             echo(line)
         # The record's validation ran in the simulator.
-        same_run = family is None and not overrides and body_kind == SIM
+        same_run = family is None and not overrides and body_kind == SIM and not skip_mazes
         verdict = same_as_record(stored, result, settings_.min_rate) if same_run else None
         if verdict:
             echo(verdict)

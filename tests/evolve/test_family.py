@@ -11,7 +11,7 @@ from click.testing import CliRunner
 
 from dogbot.cli import main
 from dogbot.config import load_config
-from dogbot.errors import ConfigError
+from dogbot.errors import ConfigError, UsageError
 from dogbot.evolve.family import generation_seeds, kept, probe, held_out_seeds
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool
@@ -63,6 +63,7 @@ def test_draws_come_from_their_ranges_and_depend_on_seed_and_generation_only(tmp
     assert generation_seeds(other_gp, 0) == first  # nothing but the run seed and the generation
     assert generation_seeds(config.model_copy(update={"seed": 5}), 0) != first
     assert held_out_seeds(config, 3) == [10000, 10001, 10002]  # no filter: the test range in order
+    assert held_out_seeds(config, 2, skip=3) == [10003, 10004]  # after the mazes a gate chose on
 
 
 def test_every_program_of_a_generation_meets_the_same_mazes(tmp_path):
@@ -142,6 +143,12 @@ def test_validate_family_takes_a_family_config_for_a_file_maze_program(tmp_path,
                               test_mazes=2, echo=lines.append)
     assert [m.name for m in result.mazes] == [load_config(family_config(tmp_path)).family.maze(s).name
                                               for s in (10000, 10001)]
+    later = validate_command(str(tmp_path / "maze1" / "best.json"), family=str(family_config(tmp_path)), trials=2,
+                             test_mazes=1, skip_mazes=1, echo=lines.append)
+    assert [m.name for m in later.mazes] == [result.mazes[1].name]
+    assert any("in 1 test mazes after the first 1 (" in line for line in lines)
+    with pytest.raises(UsageError, match="give --family CONFIG"):
+        validate_command(str(tmp_path / "maze1" / "best.json"), skip_mazes=1, echo=lines.append)
     with pytest.raises(ConfigError, match="not a maze family config"):
         validate_command(str(tmp_path / "maze1" / "best.json"), family=str(small_config), echo=lines.append)
 
