@@ -13,8 +13,9 @@
 # (200 programs, 3 mazes, 30 generations) passed 7 of 20 test mazes in its one
 # run (seed 0). These settings give the figures in README.md
 # ("Generalisation"): GP and random search, each winner also in 100 test mazes.
-# They miss the target (15 of 20 seeds at 90 of 100 test mazes), and random
-# search does as well as GP: still to be tuned.
+# They miss the target (15 of 20 seeds at 90 of 100 unseen test mazes: GP
+# gets 3, random search 7), and a stricter gate (38 of the first 40 test
+# mazes) did not help GP in 6 seeds: still to be tuned.
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
