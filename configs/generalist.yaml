@@ -15,7 +15,8 @@
 # ("Generalisation"): GP and random search, each winner also in 100 test mazes.
 # They miss the target (15 of 20 seeds at 90 of 100 unseen test mazes: GP
 # gets 3, random search 7), and a stricter gate (38 of the first 40 test
-# mazes) did not help GP in 6 seeds: still to be tuned.
+# mazes) did not help GP in 6 seeds: still to be tuned. Q-learning's tables
+# (3,000 episodes) pass in 90 of the unseen 100 in 3 of 5 seeds.
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
