@@ -162,12 +162,17 @@ class EvolutionConfig(Schema):
     """``trials`` noisy episodes per program (per maze); a program that reaches the goal
     in one of them gets ``goal_trials`` in all, so that robust programs can be told from
     lucky ones where it matters. With ``race``, those extra trials stop for a program
-    as soon as it can no longer enter the kept parents (dogbot.evolve.racing)."""
+    as soon as it can no longer enter the kept parents (dogbot.evolve.racing). With
+    ``memory``, a behaviour that stays in the population keeps its earlier trials, and
+    is ranked on all of them (dogbot.evolve.memory)."""
 
     generations: int = Field(50, ge=0, le=MAX_GENERATIONS)
     trials: int = Field(1, ge=1, le=MAX_TRIALS)
     goal_trials: int | None = Field(None, ge=1, le=MAX_TRIALS)  # default: trials
     race: bool = False
+    # Rank each behaviour on its trials pooled over the generations it has been in the
+    # population, not this generation's alone (dogbot.evolve.memory).
+    memory: bool = False
     stop_on_success: bool = True
     confirm_trials: int = Field(0, ge=0, le=MAX_TRIALS)
     validation: ValidationConfig = ValidationConfig()

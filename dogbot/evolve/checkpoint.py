@@ -37,6 +37,8 @@ class RunState:
     novelty: dict[str, Any] | None = None  # the novelty archive, when selection is novelty
     # Candidates screened by the stopping rule, in order: key, generation, passed, episodes, validation.
     validated: list[dict[str, Any]] = field(default_factory=list)
+    # evolution.memory: the pooled record of every behaviour in the population just evaluated.
+    memory: list[dict[str, Any]] = field(default_factory=list)
 
     def rng(self) -> random.Random:
         rng = random.Random()
@@ -83,6 +85,16 @@ class _Verdict(Schema):
     validation: dict[str, Any] | None
 
 
+class _Record(Schema):
+    trials: int = pydantic.Field(ge=1)
+    goals: int = pydantic.Field(ge=0)
+    fitness_sum: float
+
+
+class _Remembered(_Record):
+    key: list[str] = pydantic.Field(min_length=2)
+
+
 class _Entry(Schema):
     program: list[str] = pydantic.Field(min_length=1)
     text: str
@@ -93,6 +105,7 @@ class _Entry(Schema):
     mazes: list[int] | None = None  # a maze family: the seeds of the mazes its trials ran in
     confirmation: _Confirmation | None = None
     validation: dict[str, Any] | None = None
+    record: _Record | None = None  # evolution.memory: the pooled record it was ranked on
 
 
 class _CheckpointSchema(Schema):
@@ -108,6 +121,7 @@ class _CheckpointSchema(Schema):
     elapsed: float = pydantic.Field(ge=0)
     novelty: dict[str, Any] | None = None
     validated: list[_Verdict] = []
+    memory: list[_Remembered] = []
 
     @pydantic.field_validator("rng_state")
     @classmethod

@@ -2,7 +2,9 @@
 
 Each generation: every program is scored on ``trials`` noisy episodes whose
 seeds depend only on (run seed, generation, trial), so all programs of a
-generation face the same noise and the elite is re-tested every generation.
+generation face the same noise and the elite is re-tested every generation
+(with ``evolution.memory``, and ranked on all its trials so far:
+dogbot.evolve.memory).
 The ``parents`` best are kept (truncation); ``offspring`` new programs are
 bred from them with the four operators. A program that reaches the goal in all
 its trials is a candidate; with ``stop_on_success`` the run ends when a
@@ -33,12 +35,13 @@ from deap import gp
 from dogbot.evolve.backends import Evaluator
 from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.family import GenerationDraws, min_mazes, validation_experiments
+from dogbot.evolve.memory import Record, remembered
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.novelty import NoveltyArchive, novelty_order
 from dogbot.evolve.racing import evaluate_generation
 from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.scoring import Evaluation, evaluate_key
-from dogbot.evolve.selection import entry_rank_key, parent_order, rank_key, ranked
+from dogbot.evolve.selection import best_first, entry_rank_key, parent_order, rank_key
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.controller import BehaviourKey, behaviour_key
 from dogbot.gp.population import random_population
@@ -148,18 +151,25 @@ class Evolution:
         trees, keys = self._parsed(state.population)
         copies = Counter(keys)
         distinct = list(copies)
-        by_key = evaluate_generation(self.evaluator, self.generation_experiment(g), distinct, copies, g)
+        priors = remembered(state, distinct) if config.evolution.memory else None
+        by_key = evaluate_generation(self.evaluator, self.generation_experiment(g), distinct, copies, g, priors)
         evaluations = [by_key[k] for k in keys]
         rank = config.selection.rank
+        records: list[Record | None] = [None] * len(keys)
+        if priors is not None:
+            pooled = {k: priors[k] + Record.of(by_key[k]) for k in distinct}
+            state.memory = [{"key": key_json(k), **pooled[k].to_json()} for k in distinct]  # type: ignore[arg-type]
+            records = [pooled[k] for k in keys]
+        scores = [rank_key(e, rank) if r is None else r.rank_key(rank) for e, r in zip(evaluations, records)]
         # Best first; ties keep population order, so the ranking is deterministic.
-        order = ranked(evaluations, rank)
+        order = best_first(scores)
 
-        self._update_hall_of_fame(state, trees, keys, evaluations, order, g)
+        self._update_hall_of_fame(state, trees, keys, evaluations, records, order, g)
         best_i = order[0]
-        if state.best is None or rank_key(evaluations[best_i], rank) > entry_rank_key(state.best, rank):
-            state.best = self._entry(trees[best_i], evaluations[best_i], g)
+        if state.best is None or scores[best_i] > entry_rank_key(state.best, rank):
+            state.best = self._entry(trees[best_i], evaluations[best_i], g, records[best_i])
 
-        solved = self._find_solution(state, trees, keys, evaluations, order, g) if config.evolution.stop_on_success else None
+        solved = self._find_solution(state, trees, keys, evaluations, records, order, g) if config.evolution.stop_on_success else None
         fitnesses = [e.fitness for e in evaluations]
         sizes = [len(t) for t in trees]
         row = {
@@ -215,26 +225,29 @@ class Evolution:
         state.rng_state = RunState.rng_to_json(rng)
         state.generation += 1
 
-    def _entry(self, tree: gp.PrimitiveTree, evaluation: Evaluation, generation: int) -> dict[str, Any]:
-        entry = {
+    def _entry(self, tree: gp.PrimitiveTree, evaluation: Evaluation, generation: int,
+               record: Record | None = None) -> dict[str, Any]:
+        entry: dict[str, Any] = {
             "program": to_tokens(tree),
             "text": to_text(tree),
             "size": len(tree),
             "generation": generation,
             "evaluation": evaluation.to_json(),
         }
+        if record is not None:
+            entry["record"] = record.to_json()
         family = self.generation_experiment(generation).config.family
         if family is not None:
             entry["mazes"] = list(family.drawn)  # the trials' mazes: its generation's draw
         return entry
 
-    def _update_hall_of_fame(self, state, trees, keys, evaluations, order, g) -> None:  # type: ignore[no-untyped-def]
+    def _update_hall_of_fame(self, state, trees, keys, evaluations, records, order, g) -> None:  # type: ignore[no-untyped-def]
         """The best distinct behaviours ever seen, each by its smallest program."""
         rank = self.config.selection.rank
         entries = {tuple(e["key"]): e for e in state.hall_of_fame}
         for i in order[: HALL_OF_FAME_SIZE * 4]:
             key = key_json(keys[i])
-            entry = self._entry(trees[i], evaluations[i], g)
+            entry = self._entry(trees[i], evaluations[i], g, records[i])
             entry["key"] = key
             old = entries.get(tuple(key))
             new_rank = entry_rank_key(entry, rank)
@@ -247,7 +260,7 @@ class Evolution:
         )
         state.hall_of_fame = best_first[:HALL_OF_FAME_SIZE]
 
-    def _find_solution(self, state, trees, keys, evaluations, order, g):  # type: ignore[no-untyped-def]
+    def _find_solution(self, state, trees, keys, evaluations, records, order, g):  # type: ignore[no-untyped-def]
         """The best candidate that passes validation, if any, with its validation block."""
         confirm = self.config.evolution.confirm_trials
         checked: set[Any] = set()
@@ -260,7 +273,7 @@ class Evolution:
             if tried >= CONFIRM_CANDIDATES:
                 break
             tried += 1
-            entry = self._entry(trees[i], evaluations[i], g)
+            entry = self._entry(trees[i], evaluations[i], g, records[i])
             if confirm:
                 seeds = [episode_seed(self.config.seed, g, k, stream=1) for k in range(confirm)]
                 confirmation = evaluate_key(self.generation_experiment(g), keys[i], seeds)

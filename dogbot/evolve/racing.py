@@ -16,6 +16,10 @@ The decisions depend only on episode results, which depend only on the seeds,
 so racing is the same for any number of workers and after a resume. A stopped
 program is ranked on the trials it ran: its success rate and mean over them
 are at most its upper bounds, so it still ranks below the parents.
+
+With ``evolution.memory`` the bounds are those of the pooled record
+(dogbot.evolve.memory): the trials of earlier generations count, and the rate
+is the posterior mean the ranking uses.
 """
 
 from __future__ import annotations
@@ -26,6 +30,7 @@ from dataclasses import dataclass
 
 from dogbot.config import ExperimentConfig
 from dogbot.evolve.backends import Evaluator
+from dogbot.evolve.memory import Record
 from dogbot.evolve.scoring import Evaluation
 from dogbot.experiment import Experiment, episode_seed
 
@@ -67,6 +72,7 @@ class _Race:
     copies: int  # programs in the population with this behaviour
     planned: int  # seeds it would get in all
     per_seed: int  # trials per seed: one per maze
+    prior: Record | None = None  # with memory: the record of earlier generations
 
     def _counts(self) -> tuple[int, int]:
         """(trials in all, trials still to come)."""
@@ -76,11 +82,16 @@ class _Race:
     def rate_bounds(self) -> tuple[float, float]:
         total, left = self._counts()
         successes = sum(bool(t.terms["isGoal"]) for t in self.evaluation.trials)
-        return successes / total, (successes + left) / total
+        if self.prior is None:
+            return successes / total, (successes + left) / total
+        goals, trials = self.prior.goals + successes + 1, self.prior.trials + total + 2
+        return goals / trials, (goals + left) / trials
 
     def fitness_bounds(self, low: float, high: float) -> tuple[float, float]:
         total, left = self._counts()
         done = math.fsum(t.fitness for t in self.evaluation.trials)
+        if self.prior is not None:
+            done, total = self.prior.fitness_sum + done, self.prior.trials + total
         return (done + left * low) / total, (done + left * high) / total
 
 
@@ -114,9 +125,11 @@ def evaluate_generation(
     keys: Sequence[Hashable],
     copies: dict[Hashable, int],
     generation: int,
+    priors: dict[Hashable, Record] | None = None,
 ) -> dict[Hashable, Evaluation]:
     """The evaluation of every distinct behaviour in ``keys`` for ``generation``.
-    ``copies`` counts each behaviour's programs in the population (racing ranks programs)."""
+    ``copies`` counts each behaviour's programs in the population (racing ranks programs).
+    ``priors``: with memory, every key's record of earlier generations (empty for new keys)."""
     config: ExperimentConfig = experiment.config
     ev = config.evolution
     seeds = [episode_seed(config.seed, generation, t) for t in range(ev.most_trials)]
@@ -126,7 +139,11 @@ def evaluate_generation(
         return results
     per_seed = len(experiment.mazes)
     goal = set(extended)
-    races = {k: _Race(results[k], copies[k], ev.most_trials if k in goal else ev.trials, per_seed) for k in keys}
+    races = {
+        k: _Race(results[k], copies[k], ev.most_trials if k in goal else ev.trials, per_seed,
+                 None if priors is None else priors.get(k, Record()))
+        for k in keys
+    }
     bounds = episode_bounds(experiment)
     for t in range(ev.trials, ev.most_trials):
         if ev.race:

@@ -20,6 +20,7 @@ from typing import Any
 
 from deap import tools
 
+from dogbot.evolve.memory import Record
 from dogbot.evolve.scoring import Evaluation
 
 
@@ -36,7 +37,10 @@ def rank_key(evaluation: Evaluation, rank: str) -> tuple[float, ...]:
 
 
 def entry_rank_key(entry: dict[str, Any], rank: str) -> tuple[float, ...]:
-    """``rank_key`` of a stored entry (its ``evaluation`` as JSON)."""
+    """``rank_key`` of a stored entry (its ``evaluation`` as JSON), or, when the run has
+    memory, of the pooled ``record`` it was ranked on."""
+    if entry.get("record") is not None:
+        return Record.from_json(entry["record"]).rank_key(rank)
     evaluation = entry["evaluation"]
     if rank == "success":
         trials = evaluation["trials"]
@@ -46,7 +50,12 @@ def entry_rank_key(entry: dict[str, Any], rank: str) -> tuple[float, ...]:
 
 def ranked(evaluations: Sequence[Evaluation], rank: str) -> list[int]:
     """Indices best first; ties keep their order, so the ranking is deterministic."""
-    return sorted(range(len(evaluations)), key=lambda i: tuple(-v for v in rank_key(evaluations[i], rank)))
+    return best_first([rank_key(e, rank) for e in evaluations])
+
+
+def best_first(scores: Sequence[tuple[float, ...]]) -> list[int]:
+    """Indices of ``scores`` (rank keys, larger is better) best first, ties in their order."""
+    return sorted(range(len(scores)), key=lambda i: tuple(-v for v in scores[i]))
 
 
 class _Fitness:
