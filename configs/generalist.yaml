@@ -49,11 +49,11 @@ gp:
   elite: 10
 evolution:
   generations: 12
-  trials: 1
-  goal_trials: 3
-  race: true
-  validation: {trials: 10, mazes: 20, min_rate: 0.9, min_mazes: 0.9}
+  trials: 3
+  memory: true
+  validation: {trials: 10, mazes: 40, min_rate: 0.9, min_mazes: 0.95}
 selection:
+  method: lexicase
   rank: success
 # The MuJoCo twin this config's gait was measured on (dogbot.sim.gait,
 # docs/twin.md): trimmed to walk the paper's FORW. Used by --body twin and
