@@ -1,22 +1,26 @@
 # A generalist: one program for mazes it has never seen. Every
 # generation evaluates every program in 2 perfect mazes drawn afresh from the
 # train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 2
-# for all programs; validation runs in the first 20 test mazes, which no run
-# ever trains on, and passes when the program reaches the goal in 90 % of 10
-# fresh episodes in at least 90 % of them (dogbot validate BEST --family).
+# for all programs, 3 fresh episodes in each. Validation runs in the first 40
+# test mazes, which no run ever trains on, and passes when the program
+# reaches the goal in 90 % of 10 fresh episodes in at least 95 % of them (38
+# of 40; dogbot validate BEST --family).
 #
-# Why 400 programs, 2 mazes and 12 generations: the programs that generalise
-# are right-wall followers of three rules (left on the right feeler, right on
-# the left feeler or left bar, else forward), about 0.1 % of random programs.
-# A population of 400 holds one in about a third of seeds and 400 offspring a
-# generation breed more; 2 mazes instead of 3 pay for them. The first guess
-# (200 programs, 3 mazes, 30 generations) passed 7 of 20 test mazes in its one
-# run (seed 0). These settings give the figures in README.md
-# ("Generalisation"): GP and random search, each winner also in 100 test mazes.
-# They miss the target (15 of 20 seeds at 90 of 100 unseen test mazes: GP
-# gets 3, random search 7), and a stricter gate (38 of the first 40 test
-# mazes) did not help GP in 6 seeds: still to be tuned. Q-learning's tables
-# (3,000 episodes) pass in 90 of the unseen 100 in 3 of 5 seeds.
+# Why these settings: the programs that generalise are right-wall followers
+# (left on the right feeler, right on the left feeler, else forward), about
+# 0.1 % of random programs, and "forward, left on a contact" is nearly as
+# good in 6 episodes. A population of 400 holds a follower in about a third
+# of seeds and breeds more. Lexicase parents (each the survivor of the 6
+# episodes in a random order) keep the programs that fail in neither maze,
+# where truncation kept lucky ones. Memory ranks a behaviour on all its
+# episodes while it stays in the population. The gate of 38 in 40 lets
+# through only programs that reach the goal in about 95 % of episodes or
+# more: that is what passing in 90 of 100 unseen mazes needs.
+# With these settings, 16 of 20 GP winners pass in at least 90 of the 100
+# unseen test mazes 41-140; random search gets 8 and the hand-written wall
+# follower 85. The earlier settings (truncation, 1 episode plus 3 raced, a
+# gate of 18 in 20) got 3 of 20 for GP and 7 for random search (README.md,
+# "Generalisation").
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
