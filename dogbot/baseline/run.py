@@ -34,7 +34,7 @@ from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, validate
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.evolve.scoring import Evaluation, evaluate_key
-from dogbot.evolve.selection import entry_rank_key
+from dogbot.evolve.selection import best_first, entry_rank_key
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.gp.primitives import make_pset
@@ -226,7 +226,7 @@ def _close_round(handle: Handle, stopping: StoppingRule, state: BaselineState, e
     state.episodes += episodes
     mazes = generation_seeds(config, state.round) if config.family is not None else None
     entries = [entry(config, table, evaluation, state.round, mazes) for table, evaluation in scored]
-    order = sorted(range(len(entries)), key=lambda i: tuple(-v for v in entry_rank_key(entries[i], rank)))
+    order = best_first([entry_rank_key(e, rank) for e in entries])
     if entries and (state.best is None or entry_rank_key(entries[order[0]], rank) > entry_rank_key(state.best, rank)):
         state.best = entries[order[0]]
     if config.evolution.stop_on_success:

@@ -255,10 +255,10 @@ class Evolution:
                 new_rank == entry_rank_key(old, rank) and entry["size"] < old["size"]
             ):
                 entries[tuple(key)] = entry
-        best_first = sorted(
+        ordered = sorted(
             entries.values(), key=lambda e: (tuple(-v for v in entry_rank_key(e, rank)), e["size"], e["generation"])
         )
-        state.hall_of_fame = best_first[:HALL_OF_FAME_SIZE]
+        state.hall_of_fame = ordered[:HALL_OF_FAME_SIZE]
 
     def _find_solution(self, state, trees, keys, evaluations, records, order, g):  # type: ignore[no-untyped-def]
         """The best candidate that passes validation, if any, with its validation block."""

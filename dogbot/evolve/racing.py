@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Hashable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 from dogbot.config import ExperimentConfig
 from dogbot.evolve.backends import Evaluator
@@ -84,8 +84,9 @@ class _Race:
         successes = sum(bool(t.terms["isGoal"]) for t in self.evaluation.trials)
         if self.prior is None:
             return successes / total, (successes + left) / total
-        goals, trials = self.prior.goals + successes + 1, self.prior.trials + total + 2
-        return goals / trials, (goals + left) / trials
+        # The pooled record's own rate (the one ranking uses), at none and at all of ``left``.
+        sure = Record(self.prior.trials + total, self.prior.goals + successes)
+        return sure.rate, replace(sure, goals=sure.goals + left).rate
 
     def fitness_bounds(self, low: float, high: float) -> tuple[float, float]:
         total, left = self._counts()
