@@ -7,16 +7,12 @@ radius), so when nothing touches, walking forward hugs the wall on the right;
 the programs turn only on contact, and one LEFT or RIGHT turns about 0.55 rad
 (the twin's gait, dogbot.sim.gait):
 
-- ``wall_follower`` (all three mazes): a right-wall follower. A wall on the
+- ``wall_follower`` (mazes 1 and 3): a right-wall follower. A wall on the
   right feeler turns it left; a wall along its left bar (it has swung across
-  the corridor, or rounded a wall's free end and met the far wall) turns it
-  right, back towards the right wall; otherwise it walks on. The front bar
-  alone does not turn it: a front contact slides along the wall, where a
-  0.55 rad left turn would overshoot.
-- ``left_on_contact`` (the old maze 2's, and a maze family's ``solvable``
-  filter): any front contact turns it left. Each shipped maze has a U-turn to
-  the right round a wall's free end, where it walks back, which is what keeps
-  random programs from solving them.
+  the corridor) turns it right, back towards the right wall; otherwise it walks
+  on. The front bar alone does not turn it: a front contact slides along the
+  wall, where a 0.55 rad left turn would overshoot.
+- ``left_on_contact`` (maze 2): any front contact turns it left.
 
 They ship as program files (``programs/*.json``, written by
 ``write_reference_programs``), so ``dogbot replay maze1-wall-follower`` and
@@ -49,12 +45,12 @@ from dogbot.resources import shipped
 WALL_FOLLOWER: Final = ["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"]
 LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
 
-REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": WALL_FOLLOWER, "maze3": WALL_FOLLOWER}
+REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER}
 """Maze name -> the token list of its reference program (strict typing)."""
 
 SHIPPED_PROGRAMS: Final = {
     "maze1-wall-follower": ("maze1", WALL_FOLLOWER),
-    "maze2-wall-follower": ("maze2", WALL_FOLLOWER),
+    "maze2-left-on-contact": ("maze2", LEFT_ON_CONTACT),
     "maze3-wall-follower": ("maze3", WALL_FOLLOWER),
 }
 """Name -> (shipped config, tokens) of the program files in the shipped ``programs/``

@@ -4,7 +4,6 @@ gait randomisation; every one deterministic and exact under resume."""
 from __future__ import annotations
 
 import json
-import math
 import random
 
 import pytest
@@ -107,11 +106,11 @@ def test_lexicase_needs_the_same_trials_for_every_program(tmp_path):
 def test_goal_trials_go_to_programs_that_reached_the_goal(tmp_path):
     """Maze 2's reference program next to programs that never reach the goal: only it gets
     the extra trials, and without racing it gets all of them."""
-    from dogbot.evolve.reference import REFERENCE_PROGRAMS, program_key
+    from dogbot.evolve.reference import LEFT_ON_CONTACT, program_key
 
     path = write_config(tmp_path, maze=MAZES[1], evolution__trials=2, evolution__goal_trials=6)
     experiment = Experiment.from_config(load_config(path))
-    good = program_key(REFERENCE_PROGRAMS["maze2"])
+    good = program_key(LEFT_ON_CONTACT)
     still = program_key(["LEFT"])
     results = evaluate_generation(LocalPool(experiment, 1), experiment, [good, still], {good: 1, still: 1}, 0)
     assert len(results[good].trials) == 6 and len(results[still].trials) == 2
@@ -192,8 +191,7 @@ def test_episode_bounds_hold_the_paper_fitness(tmp_path):
     experiment = Experiment.from_config(load_config(write_config(tmp_path)))
     low, high = episode_bounds(experiment)
     assert high == pytest.approx(20000 + 200000 + 50000)
-    maze = experiment.maze
-    start = math.hypot(maze.goal.x - maze.start.x, maze.goal.y - maze.start.y)  # maze 1: 200 cm
+    start = 302.0  # maze 1: the goal 302 cm from the start
     assert low == pytest.approx(20000 - 1000 * start - 50000 - 100000 - 100 * 1000, abs=1000)
 
 
@@ -245,12 +243,12 @@ def test_randomized_gait_depends_on_the_episode_seed_only(tmp_path):
 
 
 def test_randomized_episodes_differ_from_calibrated_ones_and_repeat(tmp_path):
-    from dogbot.evolve.reference import REFERENCE_PROGRAMS, program_key
+    from dogbot.evolve.reference import LEFT_ON_CONTACT, program_key
     from dogbot.evolve.scoring import evaluate_key
 
     plain = Experiment.from_config(load_config(write_config(tmp_path, maze=MAZES[1])))
     randomized = Experiment.from_config(load_config(write_config(tmp_path, maze=MAZES[1], robot={"randomize": {"turn": 0.3}})))
-    key = program_key(REFERENCE_PROGRAMS["maze2"])
+    key = program_key(LEFT_ON_CONTACT)
     seeds = [1, 2, 3]
     once = evaluate_key(randomized, key, seeds)
     assert evaluate_key(randomized, key, seeds) == once

@@ -60,26 +60,22 @@ def crosses_a_wall(maze: Maze, x1: float, y1: float, x2: float, y2: float) -> bo
 
 
 def test_maze2_has_two_paths() -> None:
-    """Two ways round the barrier into the goal's pocket: the left-hand gap, and the
-    right-hand aperture, the way a drifting reactive robot can take, then round the fin."""
+    """The short way is the left-hand gap; the right-hand aperture, the way a drifting
+    reactive robot can take, is the second, longer path."""
     maze = load_maze(MAZES / "maze2.yaml")
     short = shortest(maze)
     barrier = maze.walls[0]
     x1, y, x2, _ = barrier
     left_gap = (0.0, y, min(x1, x2), y)
     right_gap = (max(x1, x2), y, maze.width, y)
-    # Closing either one leaves the goal reachable the other way, and the way through
-    # the aperture is the shorter one.
-    assert shortest(dataclasses.replace(maze, walls=maze.walls + (left_gap,))) == pytest.approx(short, abs=2)
-    through_the_left_gap = shortest(dataclasses.replace(maze, walls=maze.walls + (right_gap,)))
-    assert through_the_left_gap > short + 10
-    assert stated_lengths(maze)[1] == pytest.approx(through_the_left_gap, abs=2)
+    # Closing the right-hand aperture changes nothing: the shortest path is through the left gap.
+    assert shortest(dataclasses.replace(maze, walls=maze.walls + (right_gap,))) == pytest.approx(short, abs=2)
+    # Closing the left-hand gap: the goal is still reachable, the long way round.
+    closed = dataclasses.replace(maze, walls=maze.walls + (left_gap,))
+    assert reachable(closed)
+    assert shortest(closed) > short + 20
     # Closing both leaves no way at all: these are the only two paths.
     assert not reachable(dataclasses.replace(maze, walls=maze.walls + (left_gap, right_gap)))
-    # The aperture's way leads under the fin's free end: closing that gap leaves the left one only.
-    fin_x, _, _, fin_end = maze.walls[1]
-    under_the_fin = (fin_x, y, fin_x, fin_end)
-    assert shortest(dataclasses.replace(maze, walls=maze.walls + (under_the_fin,))) == pytest.approx(through_the_left_gap, abs=2)
 
 
 def no_farther_than_the_start(maze: Maze) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -126,7 +122,7 @@ def test_maze3_is_a_local_minimum() -> None:
 
 
 def test_the_local_minimum_check_can_tell() -> None:
-    """Maze 2's start can reach its goal without first moving away, through the left gap."""
+    """Maze 2's start can reach its goal without first moving away, through the right gap."""
     maze = load_maze(MAZES / "maze2.yaml")
     allowed, start, goal = no_farther_than_the_start(maze)
     assert (flood(allowed, start) & goal).any()
@@ -134,13 +130,9 @@ def test_the_local_minimum_check_can_tell() -> None:
 
 def test_maze1_is_one_path_with_turns_both_ways() -> None:
     """The straight line from start to goal crosses walls, and the corridors form one path:
-    closing the U-turn round the bottom corridor's ceiling, or the middle corridor's
-    right-hand end, leaves no way at all."""
+    closing the middle corridor leaves no way at all."""
     maze = load_maze(MAZES / "maze1.yaml")
     s, g = maze.start, maze.goal
     assert crosses_a_wall(maze, s.x, s.y, g.x, g.y)
-    bottom, middle = maze.walls[0], maze.walls[1]
-    u_turn = (0.0, bottom[1], min(bottom[0], bottom[2]), bottom[1])
-    right_end = (max(middle[0], middle[2]), middle[1], maze.width, middle[1])
-    for closed in (u_turn, right_end):
-        assert not reachable(dataclasses.replace(maze, walls=maze.walls + (closed,)))
+    middle = (180.0, 170.0, 240.0, 170.0)
+    assert not reachable(dataclasses.replace(maze, walls=maze.walls + (middle,)))

@@ -19,7 +19,7 @@ from dogbot.viz.run import draw_path
 from dogbot.vocabulary import SENSORS
 
 MAZE2 = Path(__file__).resolve().parents[2] / "mazes" / "maze2.yaml"
-WALL_FOLLOWER = ["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"]  # maze 2's reference program
+LEFT_ON_CONTACT = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
 
 
 @pytest.fixture(scope="module")
@@ -34,7 +34,7 @@ def episode(experiment: Experiment, tokens: list[str]) -> EpisodeResult:
 
 @pytest.fixture(scope="module")
 def walk(experiment: Experiment) -> EpisodeResult:
-    result = episode(experiment, WALL_FOLLOWER)
+    result = episode(experiment, LEFT_ON_CONTACT)
     assert result.stop_reason == "goal" and any(any(s.after.sensors) for s in result.trajectory)
     return result
 
