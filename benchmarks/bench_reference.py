@@ -1,20 +1,24 @@
 """The shipped mazes against their reference programs, at full size.
 
 For each maze: the hand-written reference program (dogbot.evolve.reference) on
-100 fresh validation seeds (target: at least 95 % reach the goal), and 2000
+100 fresh validation seeds (target: at least 95 % reach the goal), and 10000
 random programs, one noisy episode each (target: at most 2 %), and the share of
 them that reach the goal in at least 90 % of 30 fresh episodes, the solvers a
-random initial population would already hold. Also maze 2's
-program on maze 1, to show maze 1 asks for more. With --fans DIR it draws each
-reference program's fan (docs/reference-programs.md shows them).
+random initial population would already hold. From that share, the chance that
+a random population of 100 holds one (the generalisation issue's target: at most
+5 %, so a share of at most about 0.05 %). Also maze 2's program (left on every
+contact) in each maze: the U-turns to the right of the two -uturn mazes defeat it.
+With --fans DIR it draws each reference program's fan (docs/reference-programs.md
+shows them).
 
     python benchmarks/bench_reference.py [--fans docs] [--set KEY=VALUE]... [--quick]
 
 ``--set`` changes every maze's config as ``dogbot validate --set`` does, e.g. the
 MuJoCo twin's gait (docs/twin-gait-transition.md).
 
-The last line is the key figure: the worst reference rate, the worst random rate and
-the worst random solver share.
+The last line is the key figure, over the mazes: the worst reference rate, the worst
+random rate, the worst random solver share and the chance a population of 100 holds
+a solver.
 """
 
 from __future__ import annotations
@@ -38,6 +42,7 @@ from dogbot.experiment import Experiment
 from dogbot.viz.fan import fan_plot
 
 MAZES = Path(__file__).resolve().parents[1] / "mazes"
+POPULATION = 100  # the shipped configs' gp.population
 
 
 def options(parser: argparse.ArgumentParser) -> None:
@@ -48,7 +53,7 @@ def options(parser: argparse.ArgumentParser) -> None:
 
 def main() -> None:
     args = parse_sizes(__doc__, {"trials": (100, 10, "validation episodes per reference program"),
-                                 "random": (2000, 50, "random programs"),
+                                 "random": (10000, 50, "random programs"),
                                  "episodes": (30, 5, "fresh episodes a random program gets to reach the goal in 90 %")},
                        options)
     overrides = parse_settings(args.set)
@@ -62,18 +67,19 @@ def main() -> None:
         rate, solvers = random_program_rates(experiment, args.random, episodes=args.episodes)
         print(f"{name}: reference {result.successes}/{result.trials} ({result.rate:.0%}, 95 % CI {low:.0%}-{high:.0%}),"
               f" median {result.median_steps} steps; random programs {rate:.2%} of {args.random} in one episode,"
-              f" {solvers:.2%} in >= 90 % of {args.episodes}"
+              f" {solvers:.3%} in >= 90 % of {args.episodes}"
               f" ({time.perf_counter() - started:.1f} s)")
         if args.fans is not None:
             args.fans.mkdir(parents=True, exist_ok=True)
             print(f"  wrote {fan_plot(fan_panels([experiment.maze], result), args.fans / f'reference-{name}.png')}")
         worst_reference, worst_random = min(worst_reference, result.rate), max(worst_random, rate)
         worst_solvers = max(worst_solvers, solvers)
-        if name == "maze1":
-            other = validate([experiment], program_key(LEFT_ON_CONTACT), args.trials)
-            print(f"maze1: maze 2's program (left on every contact) {other.successes}/{other.trials}")
+        other = validate([experiment], program_key(LEFT_ON_CONTACT), args.trials)
+        print(f"{name}: left on every contact {other.successes}/{other.trials}")
+    population = 1 - (1 - worst_solvers) ** POPULATION
     print(f"worst reference rate {worst_reference:.0%} (target >= 95 %), worst random rate {worst_random:.2%} (target <= 2 %),"
-          f" worst random solver share {worst_solvers:.2%}")
+          f" worst random solver share {worst_solvers:.3%}, so a random population of {POPULATION} holds a solver"
+          f" with chance {population:.1%} (target <= 5 %)")
 
 
 if __name__ == "__main__":

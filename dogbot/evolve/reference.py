@@ -14,6 +14,10 @@ the programs turn only on contact, and one LEFT or RIGHT turns about 0.55 rad
   wall, where a 0.55 rad left turn would overshoot.
 - ``left_on_contact`` (maze 2): any front contact turns it left.
 
+The ``-uturn`` mazes (``mazes/maze1-uturn.yaml``, ``maze2-uturn.yaml``) take the
+wall follower too: each has a U-turn to the right round a wall's free end with
+the far wall too close for the drift, where left on contact walks back.
+
 They ship as program files (``programs/*.json``, written by
 ``write_reference_programs``), so ``dogbot replay maze1-wall-follower`` and
 ``dogbot validate maze1-wall-follower`` run them by name.
@@ -45,8 +49,11 @@ from dogbot.resources import shipped
 WALL_FOLLOWER: Final = ["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"]
 LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
 
-REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER}
-"""Maze name -> the token list of its reference program (strict typing)."""
+REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER,
+                              "maze1-uturn": WALL_FOLLOWER, "maze2-uturn": WALL_FOLLOWER}
+"""Maze name -> the token list of its reference program (strict typing). The two
+``-uturn`` mazes are mazes 1 and 2 redesigned round a U-turn to the right, where
+left on contact walks back: random programs rarely solve them."""
 
 SHIPPED_PROGRAMS: Final = {
     "maze1-wall-follower": ("maze1", WALL_FOLLOWER),

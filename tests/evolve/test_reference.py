@@ -58,6 +58,31 @@ def test_random_programs_rarely_reach_the_goal(name: str) -> None:
     assert random_program_rate(experiment(name), 150) <= 0.04
 
 
+@pytest.mark.parametrize("name", ["maze1-uturn", "maze2-uturn"])
+def test_turning_left_on_every_contact_walks_back_at_the_u_turn(name: str) -> None:
+    """The -uturn mazes turn right round a wall's free end with the far wall close: a
+    program that turns left on every contact turns back there."""
+    result = validate([experiment(name)], program_key(LEFT_ON_CONTACT), TRIALS)
+    assert result.successes <= 2
+
+
+# Mazes 1 and 2 hold such solvers (0.5 % and 3.1 % of random programs, 2 and 8 of these
+# 400): the generalisation issue's target for the shipped mazes is open. Strict, so the
+# mark goes once it holds.
+HOLDS_SOLVERS = pytest.mark.xfail(strict=True, reason="random populations of mazes 1 and 2 hold solvers")
+
+
+@pytest.mark.parametrize("name", [pytest.param(n, marks=HOLDS_SOLVERS) if n in ("maze1", "maze2") else n
+                                  for n in sorted(REFERENCE_PROGRAMS)])
+def test_a_random_population_holds_no_ready_solver(name: str) -> None:
+    """The generalisation issue's target: a random initial population of 100 holds a
+    program that would pass validation in at most 5 % of seeds, so at most about 0.05 %
+    of random programs may be such solvers. None of these 400 may reach the goal in 9 of
+    10 fresh episodes."""
+    _, solvers = random_program_rates(experiment(name), 400, episodes=10)
+    assert solvers == 0
+
+
 def test_random_solver_share_stops_early_without_changing_the_count() -> None:
     """A program's episodes stop once it cannot reach the rate: the share must be what
     running every episode of every program gives, and its first episodes the one-episode rate."""

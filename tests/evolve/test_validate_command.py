@@ -132,7 +132,7 @@ def test_the_fan_names_the_settings_it_was_drawn_under(best_file, tmp_path, monk
     code, output = validate(best_file, "--trials", "3", "--out", tmp_path / "plain.png")
     assert code == 0, output
     assert "\n" not in drawn[1].axes[0].get_title()  # the program's own config: nothing to add
-WALL_FOLLOWER_TEXT = "IF_OR SR TS1 LEFT IF_NOT SL FORW IF_NOT TS2 RIGHT LEFT"
+WALL_FOLLOWER_TEXT = "IF_NOT SR IF_NOT TS4 FORW RIGHT LEFT"  # dogbot.evolve.reference.WALL_FOLLOWER
 
 
 def test_a_hand_written_program_is_validated_under_a_shipped_config(best_file):
@@ -149,7 +149,7 @@ def test_a_hand_written_program_is_validated_under_a_shipped_config(best_file):
     assert f"maze1: {counts.successes}/6 reach the goal" in output
     assert output.startswith(f"validating {WALL_FOLLOWER_TEXT} (with maze1): 6 fresh episodes")
     # Pasted from a best.json's token list, the same program.
-    pasted = validate("--program", '["IF_OR", "SR", "TS1", "LEFT", "IF_NOT", "SL", "FORW", "IF_NOT", "TS2", "RIGHT", "LEFT"]',
+    pasted = validate("--program", '["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"]',
                       "--config", "maze1", "--trials", "6")
     assert pasted == (code, output)
 

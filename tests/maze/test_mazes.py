@@ -17,7 +17,7 @@ from dogbot.maze.model import Maze
 from dogbot.maze.shapes import segment_distance
 
 MAZES = Path(__file__).resolve().parents[2] / "mazes"
-NAMES = ["maze1", "maze2", "maze3"]
+NAMES = ["maze1", "maze2", "maze3", "maze1-uturn", "maze2-uturn"]
 BUDGET_CM = 700  # 100 steps of 12 cm, less what the right drift and the turns cost
 
 
@@ -49,7 +49,7 @@ def test_the_robot_can_turn_round_all_along_the_path(name: str) -> None:
     maze = load_maze(MAZES / f"{name}.yaml")
     half_diagonal = math.hypot(15, 11.5)
     assert reachable(maze, clearance=half_diagonal + maze.wall_thickness / 2)
-    if name != "maze2":  # maze 2 is the open one
+    if not name.startswith("maze2"):  # the mazes 2 are the open ones
         assert not reachable(maze, clearance=30 + maze.wall_thickness / 2)
 
 
@@ -136,3 +136,34 @@ def test_maze1_is_one_path_with_turns_both_ways() -> None:
     assert crosses_a_wall(maze, s.x, s.y, g.x, g.y)
     middle = (180.0, 170.0, 240.0, 170.0)
     assert not reachable(dataclasses.replace(maze, walls=maze.walls + (middle,)))
+
+
+def test_maze2_uturn_has_two_paths_and_the_drifts_one_ends_round_the_fin() -> None:
+    """The U-turn maze 2: two ways round the barrier into the goal's pocket. The one
+    through the right-hand aperture (the drift's) is the shorter, and it leads under the
+    fin's free end: closing that gap leaves the left-hand gap's way only."""
+    maze = load_maze(MAZES / "maze2-uturn.yaml")
+    short = shortest(maze)
+    x1, y, x2, _ = maze.walls[0]  # the barrier
+    left_gap = (0.0, y, min(x1, x2), y)
+    right_gap = (max(x1, x2), y, maze.width, y)
+    assert shortest(dataclasses.replace(maze, walls=maze.walls + (left_gap,))) == pytest.approx(short, abs=2)
+    through_the_left_gap = shortest(dataclasses.replace(maze, walls=maze.walls + (right_gap,)))
+    assert through_the_left_gap > short + 10
+    assert stated_lengths(maze)[1] == pytest.approx(through_the_left_gap, abs=2)
+    assert not reachable(dataclasses.replace(maze, walls=maze.walls + (left_gap, right_gap)))
+    fin_x, _, _, fin_end = maze.walls[1]
+    under_the_fin = (fin_x, y, fin_x, fin_end)
+    assert shortest(dataclasses.replace(maze, walls=maze.walls + (under_the_fin,))) == pytest.approx(through_the_left_gap, abs=2)
+
+
+def test_maze1_uturn_is_one_path_through_its_u_turn() -> None:
+    """The U-turn maze 1: one path; closing the U-turn round the bottom corridor's
+    ceiling, or the middle corridor's right-hand end, leaves no way at all."""
+    maze = load_maze(MAZES / "maze1-uturn.yaml")
+    assert crosses_a_wall(maze, maze.start.x, maze.start.y, maze.goal.x, maze.goal.y)
+    bottom, middle = maze.walls[0], maze.walls[1]
+    u_turn = (0.0, bottom[1], min(bottom[0], bottom[2]), bottom[1])
+    right_end = (max(middle[0], middle[2]), middle[1], maze.width, middle[1])
+    for closed in (u_turn, right_end):
+        assert not reachable(dataclasses.replace(maze, walls=maze.walls + (closed,)))

@@ -1,0 +1,25 @@
+# Maze 2 redesigned round a U-turn to the right: two paths round a barrier, into a pocket behind a fin.
+# The way on turns right round a wall's free end with the far wall too close
+# for the right drift, where a program that turns left on contact walks back.
+# Random programs rarely solve it (a random population of 100 holds a solver
+# with a chance of about 4 %, against 96 % in maze 2), so it shows what
+# evolution adds over random search; but its winners reach the goal on the
+# MuJoCo twin in only about half the episodes (README, "Beyond the paper: mazes
+# random programs do not solve"). Settings as configs/maze2.yaml.
+name: maze2-uturn
+seed: 1
+maze: ../mazes/maze2-uturn.yaml
+evolution:
+  generations: 30
+  trials: 3
+  goal_trials: 10
+  race: true
+selection:
+  rank: success
+# The MuJoCo twin this config's gait was measured on (dogbot.sim.gait,
+# docs/twin.md): trimmed to walk the paper's FORW. Used by --body twin and
+# --port twin only.
+twin:
+  trim:
+    hip_gain: {LF: 1.2, RF: 0.8, LH: 1.2, RH: 0.8}
+    offset_deg: {LF: [-5, 0, 0], RF: [5, 0, 0], LH: [5, 0, 0], RH: [-5, 0, 0]}
