@@ -1,8 +1,9 @@
-# Maze 2 redesigned round a U-turn to the right: two paths round a barrier, into a pocket behind a fin.
+# Maze 2 redesigned round a U-turn to the right: two paths round a barrier,
+# into a pocket behind a fin.
 # The way on turns right round a wall's free end with the far wall too close
 # for the right drift, where a program that turns left on contact walks back.
 # Random programs rarely solve it (a random population of 100 holds a solver
-# with a chance of about 4 %, against 96 % in maze 2), so it shows what
+# with a chance of about 4 %, against 95 % in maze 2), so it shows what
 # evolution adds over random search; but its winners reach the goal on the
 # MuJoCo twin in only about half the episodes (README, "Beyond the paper: mazes
 # random programs do not solve"). Settings as configs/maze2.yaml.

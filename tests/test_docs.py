@@ -53,8 +53,8 @@ def test_the_results_table_has_only_the_reports_columns_in_its_order() -> None:
 @pytest.mark.parametrize("document", ["README.md", "docs/maze-format.md"])
 def test_the_shipped_maze_tables_give_the_real_sizes_and_shortest_paths(document: str) -> None:
     text = README if document == "README.md" else MAZE_FORMAT
-    rows = [line for line in text.splitlines() if re.match(r"\| `mazes/maze\d\.yaml`", line)]
-    assert len(rows) == 3
+    rows = [line for line in text.splitlines() if re.match(r"\| `mazes/maze\d(-uturn)?\.yaml`", line)]
+    assert len(rows) == len(list((REPO / "mazes").glob("*.yaml")))  # every shipped maze
     for row in rows:
         cells = [cell.strip() for cell in row.strip("|").split("|")]
         maze = load_maze(REPO / cells[0].strip("`"))
