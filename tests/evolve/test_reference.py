@@ -66,9 +66,9 @@ def test_turning_left_on_every_contact_walks_back_at_the_u_turn(name: str) -> No
     assert result.successes <= 2
 
 
-# Mazes 1 and 2 hold such solvers (0.5 % and 3.1 % of random programs, 2 and 8 of these
-# 400): the generalisation issue's target for the shipped mazes is open. Strict, so the
-# mark goes once it holds.
+# Mazes 1 and 2 hold such solvers (0.43 % and 3.02 % of 10,000 random programs; 2 and 8
+# of these 400): the generalisation issue's target for the shipped mazes is open.
+# Strict, so the mark goes once it holds.
 HOLDS_SOLVERS = pytest.mark.xfail(strict=True, reason="random populations of mazes 1 and 2 hold solvers")
 
 
