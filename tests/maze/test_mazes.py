@@ -59,23 +59,31 @@ def crosses_a_wall(maze: Maze, x1: float, y1: float, x2: float, y2: float) -> bo
     return any(bool((segment_distance(xs, ys, w) < maze.wall_thickness / 2).any()) for w in maze.walls)
 
 
+def closed(maze: Maze, *walls: tuple[float, float, float, float]) -> Maze:
+    """The maze with ``walls`` added, to close a gap."""
+    return dataclasses.replace(maze, walls=maze.walls + walls)
+
+
+def barrier_gaps(maze: Maze) -> tuple[tuple[float, float, float, float], tuple[float, float, float, float]]:
+    """The walls that would close the gaps left and right of a maze 2's barrier (its first wall)."""
+    x1, y, x2, _ = maze.walls[0]
+    return (0.0, y, min(x1, x2), y), (max(x1, x2), y, maze.width, y)
+
+
 def test_maze2_has_two_paths() -> None:
     """The short way is the left-hand gap; the right-hand aperture, the way a drifting
     reactive robot can take, is the second, longer path."""
     maze = load_maze(MAZES / "maze2.yaml")
     short = shortest(maze)
-    barrier = maze.walls[0]
-    x1, y, x2, _ = barrier
-    left_gap = (0.0, y, min(x1, x2), y)
-    right_gap = (max(x1, x2), y, maze.width, y)
+    left_gap, right_gap = barrier_gaps(maze)
     # Closing the right-hand aperture changes nothing: the shortest path is through the left gap.
-    assert shortest(dataclasses.replace(maze, walls=maze.walls + (right_gap,))) == pytest.approx(short, abs=2)
+    assert shortest(closed(maze, right_gap)) == pytest.approx(short, abs=2)
     # Closing the left-hand gap: the goal is still reachable, the long way round.
-    closed = dataclasses.replace(maze, walls=maze.walls + (left_gap,))
-    assert reachable(closed)
-    assert shortest(closed) > short + 20
+    the_long_way = closed(maze, left_gap)
+    assert reachable(the_long_way)
+    assert shortest(the_long_way) > short + 20
     # Closing both leaves no way at all: these are the only two paths.
-    assert not reachable(dataclasses.replace(maze, walls=maze.walls + (left_gap, right_gap)))
+    assert not reachable(closed(maze, left_gap, right_gap))
 
 
 def no_farther_than_the_start(maze: Maze) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -135,7 +143,7 @@ def test_maze1_is_one_path_with_turns_both_ways() -> None:
     s, g = maze.start, maze.goal
     assert crosses_a_wall(maze, s.x, s.y, g.x, g.y)
     middle = (180.0, 170.0, 240.0, 170.0)
-    assert not reachable(dataclasses.replace(maze, walls=maze.walls + (middle,)))
+    assert not reachable(closed(maze, middle))
 
 
 def test_maze2_uturn_has_two_paths_and_the_drifts_one_ends_round_the_fin() -> None:
@@ -144,17 +152,15 @@ def test_maze2_uturn_has_two_paths_and_the_drifts_one_ends_round_the_fin() -> No
     fin's free end: closing that gap leaves the left-hand gap's way only."""
     maze = load_maze(MAZES / "maze2-uturn.yaml")
     short = shortest(maze)
-    x1, y, x2, _ = maze.walls[0]  # the barrier
-    left_gap = (0.0, y, min(x1, x2), y)
-    right_gap = (max(x1, x2), y, maze.width, y)
-    assert shortest(dataclasses.replace(maze, walls=maze.walls + (left_gap,))) == pytest.approx(short, abs=2)
-    through_the_left_gap = shortest(dataclasses.replace(maze, walls=maze.walls + (right_gap,)))
+    left_gap, right_gap = barrier_gaps(maze)
+    assert shortest(closed(maze, left_gap)) == pytest.approx(short, abs=2)
+    through_the_left_gap = shortest(closed(maze, right_gap))
     assert through_the_left_gap > short + 10
     assert stated_lengths(maze)[1] == pytest.approx(through_the_left_gap, abs=2)
-    assert not reachable(dataclasses.replace(maze, walls=maze.walls + (left_gap, right_gap)))
+    assert not reachable(closed(maze, left_gap, right_gap))
     fin_x, _, _, fin_end = maze.walls[1]
-    under_the_fin = (fin_x, y, fin_x, fin_end)
-    assert shortest(dataclasses.replace(maze, walls=maze.walls + (under_the_fin,))) == pytest.approx(through_the_left_gap, abs=2)
+    under_the_fin = (fin_x, left_gap[1], fin_x, fin_end)
+    assert shortest(closed(maze, under_the_fin)) == pytest.approx(through_the_left_gap, abs=2)
 
 
 def test_maze1_uturn_is_one_path_through_its_u_turn() -> None:
@@ -165,5 +171,5 @@ def test_maze1_uturn_is_one_path_through_its_u_turn() -> None:
     bottom, middle = maze.walls[0], maze.walls[1]
     u_turn = (0.0, bottom[1], min(bottom[0], bottom[2]), bottom[1])
     right_end = (max(middle[0], middle[2]), middle[1], maze.width, middle[1])
-    for closed in (u_turn, right_end):
-        assert not reachable(dataclasses.replace(maze, walls=maze.walls + (closed,)))
+    for gap in (u_turn, right_end):
+        assert not reachable(closed(maze, gap))
