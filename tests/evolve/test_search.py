@@ -4,7 +4,6 @@ gait randomisation; every one deterministic and exact under resume."""
 from __future__ import annotations
 
 import json
-import math
 import random
 
 import pytest
@@ -192,8 +191,7 @@ def test_episode_bounds_hold_the_paper_fitness(tmp_path):
     experiment = Experiment.from_config(load_config(write_config(tmp_path)))
     low, high = episode_bounds(experiment)
     assert high == pytest.approx(20000 + 200000 + 50000)
-    maze = experiment.maze
-    start = math.hypot(maze.goal.x - maze.start.x, maze.goal.y - maze.start.y)  # maze 1: 302 cm
+    start = 302.0  # maze 1: the goal 302 cm from the start
     assert low == pytest.approx(20000 - 1000 * start - 50000 - 100000 - 100 * 1000, abs=1000)
 
 
