@@ -74,7 +74,8 @@ def main() -> None:
             print(f"  wrote {fan_plot(fan_panels([experiment.maze], result), args.fans / f'reference-{name}.png')}")
         worst_reference, worst_random = min(worst_reference, result.rate), max(worst_random, rate)
         worst_solvers = max(worst_solvers, solvers)
-        other = validate([experiment], program_key(LEFT_ON_CONTACT), args.trials)
+        # Where left on contact is the reference itself (maze 2), its episodes are those above.
+        other = result if tokens == LEFT_ON_CONTACT else validate([experiment], program_key(LEFT_ON_CONTACT), args.trials)
         print(f"{name}: left on every contact {other.successes}/{other.trials}")
     population = 1 - (1 - worst_solvers) ** POPULATION
     print(f"worst reference rate {worst_reference:.0%} (target >= 95 %), worst random rate {worst_random:.2%} (target <= 2 %),"
