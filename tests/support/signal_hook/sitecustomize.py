@@ -32,6 +32,14 @@ if _spec:
             os.kill(os.getpid(), getattr(signal, _name))
         elif os.getppid() == _parent:  # never the init process an orphan was handed to
             os.kill(_parent, getattr(signal, _name))
+            if _name == "SIGKILL":
+                # The parent's death reaches this worker a moment later (dogbot.lifeline);
+                # until then it must not go on and save the next generation, or the run
+                # is no longer stopped where the test stopped it. If that death never
+                # comes, the test's survivors() finds this worker and kills it.
+                import time
+
+                time.sleep(30)
 
     if _at == "validation":
         from dogbot.evolve import validation
