@@ -3,9 +3,12 @@
 An MLP policy over the six touch bits, trained on the default reward (the
 paper's fitness at the episode's end, scaled by REWARD_SCALE so that returns
 are near 1), with gamma close to 1 because the reward comes only at the end.
-A round is one rollout of N_STEPS steps; at its end the policy's most likely
-action for each of the 64 readings is the table scored as a generation's
-program. Seeded through SB3 (Python, numpy, torch and the environment) with
+A round is one rollout of N_STEPS steps, N_STEPS / N_ENVS in each of N_ENVS
+copies of the environment stepped in turn (SB3's DummyVecEnv, env i seeded
+with seed + i): the policy then runs on a batch of readings, not one at a
+time, which halves a run's time, and the runs stay deterministic. At its
+end the policy's most likely action for each of the 64 readings is the
+table scored as a generation's program. Seeded through SB3 (Python, numpy, torch and the environment) with
 one torch thread, so a seed gives the same run. SB3 saves models with
 cloudpickle, which dogbot never loads from a file, so a stopped PPO run
 cannot resume: it says so, and is started again.
@@ -25,6 +28,7 @@ from dogbot.gp.table import READINGS, Table
 from dogbot.interrupt import check_interrupt
 from dogbot.vocabulary import ACTIONS, SENSORS, sensors_from_index
 
+N_ENVS = 8  # divides N_STEPS
 N_STEPS = 1024
 BATCH_SIZE = 64
 GAMMA = 0.999
@@ -46,8 +50,10 @@ class PPOLearner:
         from stable_baselines3.common.callbacks import BaseCallback
 
         torch.set_num_threads(1)  # one core, and the same sums every time
-        env = training_env(self.experiment, REWARD_SCALE)
-        model = PPO("MlpPolicy", env, n_steps=N_STEPS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
+        from stable_baselines3.common.env_util import make_vec_env
+
+        env = make_vec_env(lambda: training_env(self.experiment, REWARD_SCALE), n_envs=N_ENVS)
+        model = PPO("MlpPolicy", env, n_steps=N_STEPS // N_ENVS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
                     seed=self.experiment.config.seed, device="cpu", verbose=0)
         trials = self.experiment.config.evolution.trials
         learner = self
