@@ -80,6 +80,24 @@ def _shift(a: NDArray[np.generic], di: int, dj: int, fill: object) -> NDArray[np
     return out
 
 
+class _Padded:
+    """A grid inside a ``pad``-cell frame of ``fill``, so that each shifted copy
+    ``_shift(core, di, dj, fill)`` (|di|, |dj| <= pad) is a view, not a new array:
+    the relaxation loops below take thousands of them per maze."""
+
+    def __init__(self, core: NDArray[np.generic], fill: object, pad: int) -> None:
+        rows, cols = core.shape
+        self._frame = np.full((rows + 2 * pad, cols + 2 * pad), fill, dtype=core.dtype)
+        self._pad, self._rows, self._cols = pad, rows, cols
+        self.core = self._frame[pad : pad + rows, pad : pad + cols]
+        self.core[...] = core
+
+    def shifted(self, di: int, dj: int) -> NDArray[np.generic]:
+        """``out[i, j] = core[i - di, j - dj]``, ``fill`` off the grid (a view: read it, do not write it)."""
+        i, j = self._pad - di, self._pad - dj
+        return self._frame[i : i + self._rows, j : j + self._cols]
+
+
 def reachable(maze: Maze, cell: float = DEFAULT_CELL, clearance: float | None = None) -> bool:
     """Can the robot's centre get from the start into the goal circle through free space?
 
@@ -89,17 +107,17 @@ def reachable(maze: Maze, cell: float = DEFAULT_CELL, clearance: float | None = 
     """
     grid = occupancy(maze, cell, clearance)
     goal = goal_cells(maze, grid)
-    reached = grid.cells_near(maze.start.x, maze.start.y, cell)
+    reached = _Padded(grid.cells_near(maze.start.x, maze.start.y, cell), False, 1)
     while True:
-        if (reached & goal).any():
+        if (reached.core & goal).any():
             return True
-        grown = reached.copy()
+        grown = reached.core.copy()
         for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
-            grown |= _shift(reached, di, dj, False)
+            grown |= reached.shifted(di, dj)
         grown &= grid.free
-        if np.array_equal(grown, reached):
+        if np.array_equal(grown, reached.core):
             return False
-        reached = grown
+        reached.core[...] = grown
 
 
 # Moves of the distance relaxation: the 8 neighbours plus the 8 knight moves, whose
@@ -174,12 +192,14 @@ def geodesic_distance_field(maze: Maze, cell: float = DEFAULT_CELL) -> DistanceF
     grid = occupancy(maze, cell, clearance=required_clearance(maze) - cell)
     goal = goal_cells(maze, grid)
     gx, gy = grid.centres()
-    dist = np.where(goal, np.hypot(gx - maze.goal.x, gy - maze.goal.y), np.inf)
+    dist = _Padded(np.where(goal, np.hypot(gx - maze.goal.x, gy - maze.goal.y), np.inf), np.inf, 2)
     costs = [(di, dj, _move_cost(grid.free, di, dj, cell * math.hypot(di, dj))) for di, dj in _MOVES]
+    arrival = np.empty_like(dist.core)
     while True:
-        relaxed = dist.copy()
+        relaxed = dist.core.copy()
         for di, dj, cost in costs:
-            np.minimum(relaxed, _shift(dist, di, dj, np.inf) + cost, out=relaxed)
-        if np.array_equal(relaxed, dist):
-            return DistanceField(cell, dist)
-        dist = relaxed
+            np.add(dist.shifted(di, dj), cost, out=arrival)
+            np.minimum(relaxed, arrival, out=relaxed)
+        if np.array_equal(relaxed, dist.core):
+            return DistanceField(cell, relaxed)
+        dist.core[...] = relaxed
