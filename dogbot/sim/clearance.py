@@ -10,6 +10,7 @@ is 1-Lipschitz). Points off the grid get 0, i.e. "maybe near a wall".
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
@@ -72,3 +73,10 @@ class ClearanceGrid:
             if clearance(x + offset * cos, y + offset * sin) <= reach + abs(offset * turn):
                 return False
         return True
+
+
+@lru_cache(maxsize=16)  # a 4 x 4 maze of 70 cm cells: 78,400 cells, about 2.5 MB as lists
+def clearance_grid(maze: Maze) -> ClearanceGrid:
+    """The grid of ``maze``, built once per process for the mazes in use: a maze family's
+    filter probes a maze and then the run or environment builds its own body there."""
+    return ClearanceGrid(maze)

@@ -48,7 +48,7 @@ from dogbot import robot
 from dogbot.maze.model import Maze
 from dogbot.maze.referee import DistanceFn, MazeReferee
 from dogbot.robot import Observation
-from dogbot.sim.clearance import ClearanceGrid
+from dogbot.sim.clearance import clearance_grid
 from dogbot.sim.drivecalls import ZERO, clear_bias, drive_calls, set_angle, set_position, set_spin, set_velocity
 from dogbot.sim.freemotion import glide
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel
@@ -107,7 +107,7 @@ class MazeSim(MazeReferee):
     ) -> None:
         super().__init__(maze, distance)
         self.reference = reference
-        self._free = ClearanceGrid(maze).cycle_is_free
+        self._free = clearance_grid(maze).cycle_is_free
         self.gait = gait
         self.substeps = substeps
         self.dt = cycle_seconds / substeps
