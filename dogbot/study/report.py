@@ -112,12 +112,22 @@ def table_cells(row: Row, budget: int | None = None) -> list[str]:
     return cells
 
 
+def _resume_command(record: RunRecord) -> str:
+    """How the run in ``record`` is finished: by the command that wrote it (a PPO learner
+    keeps no state on disk, so its run starts again)."""
+    if record.method == "gp":
+        return f"`dogbot evolve --resume {record.folder}`"
+    if record.method == "ppo":
+        return f"`{record.folder}` (a PPO run cannot resume: remove it and start it again)"
+    return f"`dogbot baseline {record.method} --resume {record.folder}`"
+
+
 def _finish_hint(unfinished: Sequence[RunRecord]) -> str:
     """A sweep's runs are finished by running the sweep again; a lone run by resuming it."""
     lone = [r for r in unfinished if not (r.folder.parent.parent / MANIFEST).is_file()]
     if not lone:
         return "Run the sweep again to finish them."
-    resume = "; ".join(f"`dogbot evolve --resume {r.folder}`" for r in lone)
+    resume = "; ".join(_resume_command(r) for r in lone)
     return ("Run the sweep again, or resume: " if len(lone) < len(unfinished) else "Resume with: ") + resume + "."
 
 

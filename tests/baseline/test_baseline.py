@@ -30,6 +30,14 @@ def outcome(folder: Path) -> dict:
     return data
 
 
+def unfinished_hint(folder: Path) -> str:
+    """What ``dogbot report`` says about the unfinished run in ``folder``."""
+    report = folder.parent / "report.md"
+    result = CliRunner().invoke(main, ["report", str(folder), "--out", str(report)])
+    assert result.exit_code == 0, result.output
+    return next(line for line in report.read_text().splitlines() if "unfinished run, left out" in line)
+
+
 def run(method: str, out: Path, seed: int = 3, config: str = "maze1") -> Path:
     advance(prepare(method, config, episodes=BUDGETS[method], seed=seed, out=out, overrides=CUT))
     return out
@@ -56,6 +64,7 @@ def test_a_stopped_run_resumes_exactly(method, tmp_path):
         advance(handle, stop_after_the_first_round)
     stopped = outcome(tmp_path / "cut")
     assert stopped["stopped"] and len(stopped["log"]) == 1 and not stopped["finished"]
+    assert f"Resume with: `dogbot baseline {method} --resume {tmp_path / 'cut'}`." in unfinished_hint(tmp_path / "cut")
     advance(prepare(method, None, resume=tmp_path / "cut"))
     assert outcome(tmp_path / "cut") == outcome(whole)
 
@@ -70,6 +79,7 @@ def test_a_stopped_ppo_run_says_it_cannot_resume(tmp_path):
     result = CliRunner().invoke(main, ["baseline", "ppo", "--resume", str(tmp_path / "p")])
     assert result.exit_code == 1
     assert "cannot resume" in result.output and len(result.output.strip().splitlines()) == 1
+    assert "(a PPO run cannot resume: remove it and start it again)" in unfinished_hint(tmp_path / "p")
 
 
 def test_the_best_program_validates_replays_and_builds_a_brain_image(tmp_path):
