@@ -8,10 +8,10 @@ copies of the environment stepped in turn (SB3's DummyVecEnv, env i seeded
 with seed + i): the policy then runs on a batch of readings, not one at a
 time, which halves a run's time, and the runs stay deterministic. At its
 end the policy's most likely action for each of the 64 readings is the
-table scored as a generation's program. Seeded through SB3 (Python, numpy, torch and the environment) with
-one torch thread, so a seed gives the same run. SB3 saves models with
-cloudpickle, which dogbot never loads from a file, so a stopped PPO run
-cannot resume: it says so, and is started again.
+table scored as a generation's program. Seeded through SB3 (Python, numpy,
+torch and the environment) with one torch thread, so a seed gives the same
+run. SB3 saves models with cloudpickle, which dogbot never loads from a
+file, so a stopped PPO run cannot resume: it says so, and is started again.
 """
 
 from __future__ import annotations
@@ -48,10 +48,9 @@ class PPOLearner:
         import torch
         from stable_baselines3 import PPO
         from stable_baselines3.common.callbacks import BaseCallback
-
-        torch.set_num_threads(1)  # one core, and the same sums every time
         from stable_baselines3.common.env_util import make_vec_env
 
+        torch.set_num_threads(1)  # one core, and the same sums every time
         env = make_vec_env(lambda: training_env(self.experiment, REWARD_SCALE), n_envs=N_ENVS)
         model = PPO("MlpPolicy", env, n_steps=N_STEPS // N_ENVS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
                     seed=self.experiment.config.seed, device="cpu", verbose=0)

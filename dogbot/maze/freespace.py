@@ -70,20 +70,10 @@ def goal_cells(maze: Maze, grid: Occupancy) -> BoolGrid:
     return grid.cells_near(goal.x, goal.y, max(goal.radius, grid.cell * math.sqrt(0.5)))
 
 
-def _shift(a: NDArray[np.generic], di: int, dj: int, fill: object) -> NDArray[np.generic]:
-    """``out[i, j] = a[i - di, j - dj]``, with ``fill`` where that falls off the grid."""
-    out = np.full_like(a, fill)
-    rows, cols = a.shape
-    out[max(di, 0) : rows + min(di, 0), max(dj, 0) : cols + min(dj, 0)] = a[
-        max(-di, 0) : rows + min(-di, 0), max(-dj, 0) : cols + min(-dj, 0)
-    ]
-    return out
-
-
 class _Padded:
-    """A grid inside a ``pad``-cell frame of ``fill``, so that each shifted copy
-    ``_shift(core, di, dj, fill)`` (|di|, |dj| <= pad) is a view, not a new array:
-    the relaxation loops below take thousands of them per maze."""
+    """A grid inside a ``pad``-cell frame of ``fill``, so that each shifted copy of it
+    (|di|, |dj| <= pad) is a view, not a new array: the relaxation loops below take
+    thousands of them per maze."""
 
     def __init__(self, core: NDArray[np.generic], fill: object, pad: int) -> None:
         rows, cols = core.shape
@@ -96,6 +86,11 @@ class _Padded:
         """``out[i, j] = core[i - di, j - dj]``, ``fill`` off the grid (a view: read it, do not write it)."""
         i, j = self._pad - di, self._pad - dj
         return self._frame[i : i + self._rows, j : j + self._cols]
+
+
+def _shift(a: NDArray[np.generic], di: int, dj: int, fill: object) -> NDArray[np.generic]:
+    """``out[i, j] = a[i - di, j - dj]``, with ``fill`` where that falls off the grid (once per move)."""
+    return _Padded(a, fill, max(abs(di), abs(dj))).shifted(di, dj)
 
 
 def reachable(maze: Maze, cell: float = DEFAULT_CELL, clearance: float | None = None) -> bool:
