@@ -3,8 +3,8 @@
 # train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 2
 # for all programs, 3 fresh episodes in each. Validation runs in the first 40
 # test mazes, which no run ever trains on, and passes when the program
-# reaches the goal in 90 % of 10 fresh episodes in at least 95 % of them (38
-# of 40; dogbot validate BEST --family).
+# reaches the goal in all 10 fresh episodes in at least 95 % of them (38 of
+# 40; dogbot validate BEST --family).
 #
 # Why these settings: the programs that generalise are right-wall followers
 # (left on the right feeler, right on the left feeler, else forward), about
@@ -13,14 +13,15 @@
 # of seeds and breeds more. Lexicase parents (each the survivor of the 6
 # episodes in a random order) keep the programs that fail in neither maze,
 # where truncation kept lucky ones. Memory ranks a behaviour on all its
-# episodes while it stays in the population. The gate of 38 in 40 lets
-# through only programs that reach the goal in about 95 % of episodes or
-# more: that is what passing in 90 of 100 unseen mazes needs.
-# With these settings, 16 of 20 GP winners pass in at least 90 of the 100
-# unseen test mazes 41-140; random search gets 8 and the hand-written wall
-# follower 85. The earlier settings (truncation, 1 episode plus 3 raced, a
-# gate of 18 in 20) got 3 of 20 for GP and 7 for random search (README.md,
-# "Generalisation").
+# episodes while it stays in the population. Why every episode: a gate of 9
+# in 10 episodes let through the two-rule right-wall follower (98 % of its
+# 400 gate episodes), which passes in exactly 90 of the 100 unseen mazes:
+# 6 of the 16 winners that passed in 90 sat on that threshold, while the
+# winners above 98.5 % passed in 96-99. With these settings 16 of 20 GP runs are solved, and every winner
+# passes in 92-99 of the 100 unseen test mazes 41-140 (median 96.5); random
+# search solves 2 of 20 (both winners pass in 99) and the hand-written wall
+# follower passes in 85. With the 9-in-10 gate, 16 of 20 GP winners and 8 of
+# 20 random-search winners passed in 90 (README.md, "Generalisation").
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
@@ -55,7 +56,7 @@ evolution:
   generations: 12
   trials: 3
   memory: true
-  validation: {trials: 10, mazes: 40, min_rate: 0.9, min_mazes: 0.95}
+  validation: {trials: 10, mazes: 40, min_rate: 1.0, min_mazes: 0.95}
 selection:
   method: lexicase
   rank: success
