@@ -17,8 +17,9 @@
 # in 10 episodes let through the two-rule right-wall follower (98 % of its
 # 400 gate episodes), which passes in exactly 90 of the 100 unseen mazes:
 # 6 of the 16 winners that passed in 90 sat on that threshold, while the
-# winners above 98.5 % passed in 96-99. With these settings 16 of 20 GP runs are solved, and every winner
-# passes in 92-99 of the 100 unseen test mazes 41-140 (median 96.5); random
+# winners above 98.5 % passed in 96-99. With these settings 16 of 20 GP
+# runs are solved, and every winner passes in 92-99 of the 100 unseen test
+# mazes 41-140 (median 96.5); random
 # search solves 2 of 20 (both winners pass in 99) and the hand-written wall
 # follower passes in 85. With the 9-in-10 gate, 16 of 20 GP winners and 8 of
 # 20 random-search winners passed in 90 (README.md, "Generalisation").
