@@ -36,7 +36,7 @@ class ClearanceGrid:
         cols, rows = max(1, math.ceil(width / cell)), max(1, math.ceil(height / cell))
         xs = (np.arange(cols) + 0.5) * cell
         ys = (np.arange(rows) + 0.5) * cell
-        gx, gy = np.meshgrid(xs, ys)
+        gx, gy = np.meshgrid(xs, ys, sparse=True)  # broadcast: the same distances, less work
         walls = maze.all_walls()
         surface = wall_distance(gx, gy, walls) - maze.wall_thickness / 2
         bound = surface - cell * math.sqrt(0.5)

@@ -3,18 +3,27 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+from dogbot.maze.family import MazeFamily
 from dogbot.maze.freespace import (
+    _MOVES,
+    _move_cost,
+    _shift,
     geodesic_distance_field,
+    goal_cells,
     occupancy,
     reachable,
     required_clearance,
 )
+from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Goal, Maze, Wall
 from dogbot.robot import Pose
+
+MAZES = Path(__file__).resolve().parents[2] / "mazes"
 
 
 def make(walls: tuple[Wall, ...] = (), start: tuple[float, float] = (50, 50), goal: tuple[float, float] = (250, 250), size: float = 300) -> Maze:
@@ -81,3 +90,34 @@ def test_field_is_cached_per_maze() -> None:
     field = geodesic_distance_field(maze)
     assert geodesic_distance_field(maze) is field
     assert geodesic_distance_field(maze, cell=4.0) is not field
+
+
+def _relaxed_everywhere(maze: Maze, cell: float = 2.0) -> np.ndarray:
+    """The field by relaxing every cell in every round until nothing changes: the plain
+    Bellman-Ford that geodesic_distance_field's windowed rounds must equal."""
+    grid = occupancy(maze, cell, clearance=required_clearance(maze) - cell)
+    gx, gy = grid.centres()
+    dist = np.where(goal_cells(maze, grid), np.hypot(gx - maze.goal.x, gy - maze.goal.y), np.inf)
+    costs = [(di, dj, _move_cost(grid.free, di, dj, cell * math.hypot(di, dj))) for di, dj in _MOVES]
+    while True:
+        relaxed = dist.copy()
+        for di, dj, cost in costs:
+            relaxed = np.minimum(relaxed, _shift(dist, di, dj, np.inf) + cost)
+        if np.array_equal(relaxed, dist):
+            return dist
+        dist = relaxed
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 7])
+def test_windowed_relaxation_is_the_plain_one_to_the_bit(seed: int) -> None:
+    # A window that misses cells a change can improve stops the wave there (a window
+    # of only the changed cells leaves most of the maze at inf); and every fitness
+    # and step limit would move with a field off in its last digits.
+    family = MazeFamily(cols=[2, 4], rows=[2, 4], cell=70, train=[0, 99], test=[100, 199])
+    maze = family.maze(seed)
+    assert np.array_equal(geodesic_distance_field.__wrapped__(maze).values, _relaxed_everywhere(maze))
+
+
+def test_windowed_relaxation_matches_round_the_walls_of_a_shipped_maze() -> None:
+    maze = load_maze(MAZES / "maze3.yaml")
+    assert np.array_equal(geodesic_distance_field.__wrapped__(maze).values, _relaxed_everywhere(maze))
