@@ -173,7 +173,7 @@ def sweep(config_files, seeds, out, workers, settings, generations, scheduler, q
 @click.argument("method", type=click.Choice(["random", "qlearning", "ppo"]))
 @click.argument("config_file", required=False, type=click.Path(dir_okay=False), metavar="[CONFIG_FILE|NAME]")
 @click.option("--episodes", type=click.IntRange(min=1),
-              help="Episode budget (default: what the config's evolution could spend, (population + generations x offspring) x trials).")
+              help="Episode budget (default: what the config's evolution could spend, (population + generations x offspring) x trials x mazes per trial).")
 @click.option("--seed", type=click.IntRange(min=0), help="Override the config's seed.")
 @click.option("--out", type=click.Path(file_okay=False), help="Run folder (default: runs/<name>-<method>-<seed>-<timestamp>/).")
 @click.option("--resume", type=click.Path(file_okay=False, exists=True), help="Continue the stopped run in this folder.")

@@ -312,6 +312,13 @@ class ExperimentConfig(Schema):
             return []
         return [self.maze] if isinstance(self.maze, str) else list(self.maze)
 
+    @property
+    def mazes_per_evaluation(self) -> int:
+        """The mazes an evaluation runs each of its trial seeds in: a family's draw of
+        ``per_generation``, else every maze file."""
+        family = self.family
+        return family.per_generation if family is not None else len(self.maze_files())
+
     def with_drawn(self, seeds: Sequence[int]) -> "ExperimentConfig":
         """A maze family's config standing for the family's mazes ``seeds`` (maze.drawn)."""
         assert isinstance(self.maze, MazeFamily)

@@ -99,9 +99,11 @@ def make_learner(method: str, experiment: Experiment, state: BaselineState) -> L
 
 def nominal_budget(config: ExperimentConfig) -> int:
     """The episodes evolution's run of this config would spend without a stop, a cache or goal trials:
-    (population + generations x offspring) x trials. The baselines' default, for equal budgets."""
+    (population + generations x offspring) x trials x the mazes each trial runs in (a family's
+    per_generation, or the maze files). The baselines' default, for equal budgets."""
     gp = config.gp
-    return (gp.population + config.evolution.generations * gp.offspring) * config.evolution.trials
+    programs = gp.population + config.evolution.generations * gp.offspring
+    return programs * config.evolution.trials * config.mazes_per_evaluation
 
 
 def entry(config: ExperimentConfig, table: Table, evaluation: Evaluation, round_: int,

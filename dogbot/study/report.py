@@ -163,8 +163,8 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "tabular Q-learning, PPO; their generations are rounds, and they have no E in individuals. "
               "E in episodes: Koza's measure with time counted in episodes, min over e of e·R(z), P(e) the share "
               "of runs solved within e episodes: the same for every method. Episode budget: what a run could "
-              "spend (evolution: (population + generations·offspring)·trials, without its stop, cache or goal "
-              "trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many." if budget else "."), ""]
+              "spend (evolution: (population + generations·offspring)·trials·mazes per trial, without its stop, "
+              "cache or goal trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many." if budget else "."), ""]
     for group, row in zip(groups, rows):
         settings = (f"population {row.population}, offspring {row.offspring}, {row.generations} generations"
                     if group.first.method == "gp" else f"{group.first.method}, {row.budget:,} episodes")

@@ -7,13 +7,15 @@ import signal
 import pytest
 from click.testing import CliRunner
 
+from dogbot.baseline.run import nominal_budget
 from dogbot.cli import main
+from dogbot.config import load_config
 from dogbot.evolve.run import prepare
 
 from ..support.runs import best_record as best
 from ..support.runs import log_rows, run
 from ..support.stopping import start_stopped_at
-from .conftest import write_config
+from .conftest import REPO, write_config
 
 
 def test_run_folder_holds_every_output(small_config, tmp_path):
@@ -237,3 +239,15 @@ def test_evolve_ends_with_the_commands_that_look_at_its_best_program(small_confi
     assert replayed.exit_code == 0 and "reproduces" in replayed.output, replayed.output
     validated = CliRunner().invoke(main, [*commands[1][1:], "--trials", "3"])
     assert validated.exit_code == 0 and "maze1: " in validated.output, validated.output
+
+
+def test_the_nominal_episode_budget_is_what_a_run_without_stop_or_cache_spends(tmp_path):
+    # The baselines' default budget and the report's "episode budget" column: a trial
+    # seed runs in every maze, so two mazes ask for twice the episodes of one (a cache
+    # hit is an episode asked for and not run).
+    mazes = [str(REPO / "mazes" / name) for name in ("maze1.yaml", "maze2.yaml")]
+    config = write_config(tmp_path, maze=mazes, evolution__generations=2, evolution__trials=2,
+                          evolution__stop_on_success=False)
+    run(config, tmp_path / "run")
+    asked = sum(int(row["evaluations"]) + int(row["cache_hits"]) for row in log_rows(tmp_path / "run"))
+    assert asked == nominal_budget(load_config(config)) == (16 + 2 * 24) * 2 * 2

@@ -9,6 +9,7 @@ import pytest
 import yaml
 from click.testing import CliRunner
 
+from dogbot.baseline.run import nominal_budget
 from dogbot.cli import main
 from dogbot.config import load_config
 from dogbot.errors import ConfigError, UsageError
@@ -183,3 +184,11 @@ def test_report_puts_gp_and_random_search_side_by_side(tmp_path):
     lines = out.read_text().splitlines()
     assert [i for i, line in enumerate(lines) if line.startswith("| family [")] == [
         i for i, line in enumerate(lines) if "| GP |" in line or "| random search |" in line]
+
+
+def test_the_nominal_episode_budget_counts_every_maze_of_a_generations_draw(tmp_path):
+    path = family_config(tmp_path, evolution={**SMALL["evolution"], "generations": 1, "trials": 1,
+                                              "stop_on_success": False})
+    run(path, tmp_path / "run")
+    asked = sum(int(row["evaluations"]) + int(row["cache_hits"]) for row in log_rows(tmp_path / "run"))
+    assert asked == nominal_budget(load_config(path)) == (14 + 18) * 1 * 2
