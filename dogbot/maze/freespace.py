@@ -120,6 +120,8 @@ def reachable(maze: Maze, cell: float = DEFAULT_CELL, clearance: float | None = 
 # Moves of the distance relaxation: the 8 neighbours plus the 8 knight moves, whose
 # angles cut the worst-case overestimate of a grid path from 8 % to under 3 %.
 _MOVES = [(di, dj) for di in range(-2, 3) for dj in range(-2, 3) if (di, dj) != (0, 0) and math.gcd(di, dj) == 1]
+_REACH = max(max(abs(di), abs(dj)) for di, dj in _MOVES)
+"""How many cells one move spans: a change reaches that far in a round."""
 
 
 def _swept(di: int, dj: int) -> list[tuple[int, int]]:
@@ -189,8 +191,9 @@ def geodesic_distance_field(maze: Maze, cell: float = DEFAULT_CELL) -> DistanceF
     Each round relaxes only the window round the cells the last round changed (a
     cell whose sources did not change cannot improve). The box round a maze's wave
     front is often much smaller than the maze: on the generalist family's mazes this
-    takes about a third less time than relaxing the whole grid. The result is the same to the bit, since with positive move lengths the
-    relaxation has one fixed point, whatever order reaches it.
+    takes about a third less time than relaxing the whole grid. The result is the
+    same to the bit, since with positive move lengths the relaxation has one fixed
+    point, whatever order reaches it.
     """
     grid = occupancy(maze, cell, clearance=required_clearance(maze) - cell)
     goal = goal_cells(maze, grid)
@@ -210,9 +213,6 @@ def geodesic_distance_field(maze: Maze, cell: float = DEFAULT_CELL) -> DistanceF
         current[...] = relaxed
     return DistanceField(cell, dist.core.copy())
 
-
-_REACH = max(max(abs(di), abs(dj)) for di, dj in _MOVES)
-"""How many cells one move spans: a change reaches that far in a round."""
 
 
 def _window_round(changed: BoolGrid) -> tuple[slice, slice] | None:

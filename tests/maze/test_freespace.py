@@ -108,16 +108,13 @@ def _relaxed_everywhere(maze: Maze, cell: float = 2.0) -> np.ndarray:
         dist = relaxed
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2, 3, 7])
-def test_windowed_relaxation_is_the_plain_one_to_the_bit(seed: int) -> None:
+FAMILY = MazeFamily(cols=[2, 4], rows=[2, 4], cell=70, train=[0, 99], test=[100, 199])
+
+
+@pytest.mark.parametrize("maze", [*(f"generated {seed}" for seed in (0, 1, 2, 3, 7)), "maze3"])
+def test_windowed_relaxation_is_the_plain_one_to_the_bit(maze: str) -> None:
     # A window that misses cells a change can improve stops the wave there (a window
     # of only the changed cells leaves most of the maze at inf); and every fitness
     # and step limit would move with a field off in its last digits.
-    family = MazeFamily(cols=[2, 4], rows=[2, 4], cell=70, train=[0, 99], test=[100, 199])
-    maze = family.maze(seed)
-    assert np.array_equal(geodesic_distance_field.__wrapped__(maze).values, _relaxed_everywhere(maze))
-
-
-def test_windowed_relaxation_matches_round_the_walls_of_a_shipped_maze() -> None:
-    maze = load_maze(MAZES / "maze3.yaml")
-    assert np.array_equal(geodesic_distance_field.__wrapped__(maze).values, _relaxed_everywhere(maze))
+    built = FAMILY.maze(int(maze.split()[1])) if maze.startswith("generated") else load_maze(MAZES / f"{maze}.yaml")
+    assert np.array_equal(geodesic_distance_field.__wrapped__(built).values, _relaxed_everywhere(built))
