@@ -32,6 +32,16 @@ def required_clearance(maze: Maze) -> float:
     return CLEARANCE + maze.wall_thickness / 2
 
 
+def cell_centres(rows: int, cols: int, cell: float, sparse: bool = False) -> tuple[FloatGrid, FloatGrid]:
+    """The x and y of every centre of a grid of ``cell``-sided cells from the origin, row ``i``
+    at y = (i + 0.5) * cell; ``sparse``: a row of xs and a column of ys, which broadcast to the
+    grid (elementwise work on them takes fewer full-grid passes)."""
+    xs = (np.arange(cols) + 0.5) * cell
+    ys = (np.arange(rows) + 0.5) * cell
+    gx, gy = np.meshgrid(xs, ys, sparse=sparse)
+    return gx, gy
+
+
 @dataclass(frozen=True)
 class Occupancy:
     """Which grid cells the robot's centre may occupy."""
@@ -40,13 +50,9 @@ class Occupancy:
     free: BoolGrid  # shape (rows = y, columns = x)
 
     def centres(self, sparse: bool = False) -> tuple[FloatGrid, FloatGrid]:
-        """The x and y of every cell centre; ``sparse``: a row of xs and a column of ys,
-        which broadcast to the grid (elementwise work on them takes fewer full-grid passes)."""
+        """The x and y of every cell centre (``cell_centres``)."""
         rows, cols = self.free.shape
-        xs = (np.arange(cols) + 0.5) * self.cell
-        ys = (np.arange(rows) + 0.5) * self.cell
-        gx, gy = np.meshgrid(xs, ys, sparse=sparse)
-        return gx, gy
+        return cell_centres(rows, cols, self.cell, sparse)
 
     def cells_near(self, x: float, y: float, radius: float) -> BoolGrid:
         """Free cells whose centre is within ``radius`` of (x, y)."""

@@ -12,9 +12,8 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-import numpy as np
-
 from dogbot import robot
+from dogbot.maze.freespace import cell_centres
 from dogbot.maze.model import Maze
 from dogbot.maze.shapes import wall_distance
 
@@ -34,9 +33,7 @@ class ClearanceGrid:
         width, height = maze.width, maze.height
         cell = max(MIN_CELL, math.sqrt(width * height / MAX_CELLS))
         cols, rows = max(1, math.ceil(width / cell)), max(1, math.ceil(height / cell))
-        xs = (np.arange(cols) + 0.5) * cell
-        ys = (np.arange(rows) + 0.5) * cell
-        gx, gy = np.meshgrid(xs, ys, sparse=True)  # broadcast: the same distances, less work
+        gx, gy = cell_centres(rows, cols, cell, sparse=True)  # broadcast: the same distances, less work
         walls = maze.all_walls()
         surface = wall_distance(gx, gy, walls) - maze.wall_thickness / 2
         bound = surface - cell * math.sqrt(0.5)
