@@ -36,6 +36,14 @@ def table_rows(text: str, header_start: str) -> list[list[str]]:
     return [[cell.strip() for cell in line.strip().strip("|").split("|")] for line in lines]
 
 
+def test_ci_runs_the_readmes_set_up_commands_test_line_verbatim() -> None:
+    """CI runs what the README tells a new user to type: its second command, unchanged."""
+    set_up = README.split("```sh\n", 1)[1].split("```", 1)[0].splitlines()
+    assert len(set_up) == 2 and set_up[1].endswith("python -m pytest -q -n auto")
+    ci_lines = (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert set_up[1] in ci_lines
+
+
 def test_the_command_table_lists_every_command() -> None:
     listed = [row[0] for row in table_rows(README, "| command | what it does |")[2:]]
     for path in command_paths(main):
