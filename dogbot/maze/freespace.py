@@ -220,7 +220,6 @@ def geodesic_distance_field(maze: Maze, cell: float = DEFAULT_CELL) -> DistanceF
     return DistanceField(cell, dist.core.copy())
 
 
-
 def _window_round(changed: BoolGrid) -> tuple[slice, slice] | None:
     """The cells a change in ``changed`` can improve next round: its bounding box grown
     by one move's reach (None when nothing changed)."""
