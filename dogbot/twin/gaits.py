@@ -12,6 +12,11 @@ Dragging: a swinging foot drags in a frame of an air stroke when the firmware
 commands it at least ``AIR_LIFT_CM`` above its stand height and it touches
 the floor at the frame's end. The share is dragging frames over such frames,
 all legs and seeds pooled.
+
+Foot reach: how far any foot's sphere comes from the trunk's centre, sideways
+and ahead, in the trunk's heading frame over every measured frame. The
+touch sensors sit on the paper's 23 x 30 cm envelope (``dogbot.robot``); a
+foot that reaches past a bar meets a wall before the bar does.
 """
 
 from __future__ import annotations
@@ -50,6 +55,10 @@ class BehaviourGait:
     falls: int = 0
     air_frames: int = 0
     dragging_frames: int = 0
+    side_reach_cm: float = 0.0
+    """The farthest any foot's sphere came from the centre line, either side."""
+    front_reach_cm: float = 0.0
+    """The farthest any foot's sphere came ahead of the trunk's centre."""
 
     def body_motions(self) -> np.ndarray:
         """Per cycle: dx, dy (cm, in the body frame at the cycle's start) and dyaw (rad)."""
@@ -72,6 +81,7 @@ class BehaviourGait:
             "dx_sd": sd[0], "dy_sd": sd[1], "dyaw_sd": sd[2],
             "max_roll_deg": self.max_roll_deg, "max_pitch_deg": self.max_pitch_deg,
             "falls": self.falls, "drag": self.drag,
+            "side_reach_cm": self.side_reach_cm, "front_reach_cm": self.front_reach_cm,
         }
 
 
@@ -89,6 +99,7 @@ class _Observer:
         roll, pitch = self.walker.tilt()
         self.gait.max_roll_deg = max(self.gait.max_roll_deg, abs(roll))
         self.gait.max_pitch_deg = max(self.gait.max_pitch_deg, abs(pitch))
+        self._reach()
         swinging = [leg for leg, stroke in enumerate(record.strokes) if stroke in (AIR_FORWARD, AIR_BACK)]
         if not swinging:
             return  # (the foot heights are only asked of legs in an air stroke)
@@ -97,6 +108,16 @@ class _Observer:
             if lift[leg] >= AIR_LIFT_CM:
                 self.gait.air_frames += 1
                 self.gait.dragging_frames += bool(record.touching[leg])
+
+    def _reach(self) -> None:
+        x, y, heading = self.walker.pose()
+        feet = self.walker.feet()[:, :2] - (x, y)
+        c, s = math.cos(heading), math.sin(heading)
+        ahead = c * feet[:, 0] + s * feet[:, 1]
+        aside = -s * feet[:, 0] + c * feet[:, 1]
+        radius = self.settings.leg.foot_radius
+        self.gait.side_reach_cm = max(self.gait.side_reach_cm, float(np.abs(aside).max()) + radius)
+        self.gait.front_reach_cm = max(self.gait.front_reach_cm, float(ahead.max()) + radius)
 
 
 def episode_seeds(seed: int, count: int) -> list[int]:

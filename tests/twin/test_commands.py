@@ -13,7 +13,8 @@ from dogbot.config import RobotConfig
 from dogbot.twin.gaits import measure
 from dogbot.twin.settings import PAPER_FIT, TwinSettings
 
-KEYS = {"dx", "dy", "dyaw", "dx_sd", "dy_sd", "dyaw_sd", "max_roll_deg", "max_pitch_deg", "falls", "drag"}
+KEYS = {"dx", "dy", "dyaw", "dx_sd", "dy_sd", "dyaw_sd", "max_roll_deg", "max_pitch_deg", "falls", "drag",
+        "side_reach_cm", "front_reach_cm"}
 
 
 def test_gaits_writes_the_issue_json_and_a_usable_gait_block(tmp_path: Path) -> None:
@@ -27,6 +28,9 @@ def test_gaits_writes_the_issue_json_and_a_usable_gait_block(tmp_path: Path) -> 
     assert gait.LEFT.turn > 0.15 and gait.BACK.step < 0  # the twin's figures, not the defaults
     assert gait.FORW.step == 12.0  # behaviours not measured keep their defaults
     assert "LEFT" in result.output and "drag" in result.output
+    # The default twin's sprawled feet stand outside the side bars, and the table says so.
+    assert "the touch bars reach 12.4 cm to the side and 15.9 cm ahead" in result.output
+    assert "cm past the side bars" in result.output and "cm past the front bar" in result.output
 
 
 def test_gaits_refuses_non_twin_keys_without_a_config() -> None:
