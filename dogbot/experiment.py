@@ -18,7 +18,7 @@ its own, so ``robot.randomize`` and the gait model do not apply to it).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import math
@@ -110,6 +110,12 @@ class Experiment:
     @property
     def mazes(self) -> tuple[Maze, ...]:
         return (self.maze, *self.others)
+
+    def detached(self) -> "Experiment":
+        """The same experiment with bodies of its own. A body holds one episode's robot, so two
+        episodes that run at once (a vectorised environment's copies, or a scoring beside an
+        unfinished training episode) must not share an experiment."""
+        return replace(self)
 
     def per_maze(self) -> list["Experiment"]:
         """One single-maze experiment per maze (validation reports each maze)."""

@@ -14,7 +14,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
 from dogbot.baseline.run import advance, check_extra, prepare
-from dogbot.baseline.state import BaselineState
+from dogbot.baseline.state import BaselineState, can_resume
 from dogbot.config import parse_settings
 from dogbot.errors import Interrupted
 from dogbot.evolve.validation import summary as validation_summary
@@ -71,7 +71,7 @@ def baseline_command(method: str, config_file: str | None, *, episodes: int | No
             raise Interrupted("interrupted before the run started") from None
         state = handle.state
         where = f"interrupted after {state.episodes} episodes"
-        if state.learner is None:
+        if not can_resume(state):
             raise Interrupted(f"{where}; a {method} run cannot resume: start it again") from None
         raise Interrupted(f"{where}; checkpoint saved. Resume with: dogbot baseline {method} "
                           f"--resume {handle.folder.path}") from None

@@ -12,10 +12,17 @@ table scored as a generation's program. Seeded through SB3 (Python, numpy,
 torch and the environment) with one torch thread, so a seed gives the same
 run. SB3 saves models with cloudpickle, which dogbot never loads from a
 file, so a stopped PPO run cannot resume: it says so, and is started again.
+
+Each copy has a simulator of its own (``MazeEnv`` detaches the experiment it
+is given), and the round's scoring runs on the learner's. The budget is
+checked after each step of all copies against the episodes that finished, so
+a run may end up to N_ENVS - 1 episodes past it; episodes still under way at
+the stop are not counted.
 """
 
 from __future__ import annotations
 
+import itertools
 from typing import Any
 
 import numpy as np
@@ -51,7 +58,8 @@ class PPOLearner:
         from stable_baselines3.common.env_util import make_vec_env
 
         torch.set_num_threads(1)  # one core, and the same sums every time
-        env = make_vec_env(lambda: training_env(self.experiment, REWARD_SCALE), n_envs=N_ENVS)
+        made = itertools.count()  # env i starts in maze i (mod the mazes), then takes them in turn
+        env = make_vec_env(lambda: training_env(self.experiment, REWARD_SCALE, first_maze=next(made)), n_envs=N_ENVS)
         model = PPO("MlpPolicy", env, n_steps=N_STEPS // N_ENVS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
                     seed=self.experiment.config.seed, device="cpu", verbose=0)
         trials = self.experiment.config.evolution.trials

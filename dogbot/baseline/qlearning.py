@@ -8,8 +8,9 @@ step size ALPHA and epsilon-greedy exploration, epsilon falling linearly from
 1 to EPSILON_END over the first EXPLORE share of the budget. Q starts at 0,
 above every fitness the robot gets without reaching the goal, so unexplored
 actions look good. Training episodes take their noise seeds from the config's
-seed (``episode_seed(seed, round, k, stream 4)``); each round of ROUND
-episodes ends with the greedy table scored as a generation's program.
+seed (``episode_seed(seed, round, k, stream 4)``), and with several maze
+files they take the mazes in turn; each round of ROUND episodes ends with the
+greedy table scored as a generation's program.
 Resuming restores Q and the generator exactly.
 """
 
@@ -19,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from dogbot.baseline.run import LEARNING_STREAM, EndRound, score, training_env
+from dogbot.baseline.run import LEARNING_STREAM, EndRound, score, training_env, training_mazes
 from dogbot.baseline.state import BaselineState
 from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment, episode_seed
@@ -45,6 +46,7 @@ class QLearning:
         self.experiment = experiment
         self.rounds = GenerationDraws(experiment)  # where each round is scored
         self.env = training_env(experiment, REWARD_SCALE)
+        self.mazes = training_mazes(experiment)
         self.q = np.zeros((READINGS, len(ACTIONS)))
         self.rng = np.random.Generator(np.random.PCG64(np.random.SeedSequence([experiment.config.seed, STREAM])))
         if saved is not None:
@@ -66,13 +68,16 @@ class QLearning:
                 return
             for k in range(episodes):
                 check_interrupt()
-                self.episode(episode_seed(seed, state.round, k, LEARNING_STREAM), self.epsilon(state.episodes + k, state.budget))
+                # The maze by the episode's number, not the environment's turn, so a resumed run
+                # trains in the mazes an uninterrupted one does.
+                self.episode(episode_seed(seed, state.round, k, LEARNING_STREAM), self.epsilon(state.episodes + k, state.budget),
+                             (state.episodes + k) % self.mazes)
             if end_round(episodes + trials, [score(self.rounds, self.greedy(), state.round)]):
                 return
 
-    def episode(self, noise_seed: int, epsilon: float) -> None:
+    def episode(self, noise_seed: int, epsilon: float, maze: int = 0) -> None:
         q, rng = self.q, self.rng
-        observation, _ = self.env.reset(seed=noise_seed)
+        observation, _ = self.env.reset(seed=noise_seed, options={"maze": maze})
         s = reading_of(observation)
         done = False
         while not done:

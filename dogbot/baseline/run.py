@@ -72,14 +72,23 @@ def score(rounds: GenerationDraws, table: Table, round_: int) -> Scored:
     return table, evaluate_key(rounds(round_), ("table", table), round_seeds(rounds.experiment.config, round_))
 
 
-def training_env(experiment: Experiment, reward_scale: float):  # type: ignore[no-untyped-def]
-    """The Gymnasium environment a learner trains in: the run's mazes, or for a family one of
-    its training mazes per episode (drawn from the reset's seed)."""
-    from dogbot.envs import MazeEnv
+def training_mazes(experiment: Experiment) -> int:
+    """How many mazes a training episode chooses among: the config's maze files (a family's
+    environment draws its one maze per reset itself)."""
+    return 1 if experiment.config.family is not None else len(experiment.mazes)
+
+
+def training_env(experiment: Experiment, reward_scale: float, first_maze: int = 0):  # type: ignore[no-untyped-def]
+    """The Gymnasium environment a learner trains in, on bodies of its own: for a family one of
+    its training mazes per episode (drawn from the reset's seed); for several maze files each
+    in turn from ``first_maze``, unless a reset names one; else the run's maze."""
+    from dogbot.envs import MazeEnv, MazesInTurn
 
     if experiment.config.family is not None:
         return MazeEnv(config=experiment.config, reward_scale=reward_scale)
-    return MazeEnv(experiment=experiment, reward_scale=reward_scale)
+    env = MazeEnv(experiment=experiment, reward_scale=reward_scale)
+    mazes = training_mazes(experiment)
+    return env if mazes == 1 else MazesInTurn(env, mazes, first_maze)
 
 
 def make_learner(method: str, experiment: Experiment, state: BaselineState) -> Learner:
@@ -145,7 +154,7 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
         state = checkpoint.load(folder.checkpoint)
         if state.method != method:
             raise ConfigError(f"holds a {state.method} run, not {method}", source=folder.path)
-        if state.stopped and state.learner is None and not state.finished:
+        if not checkpoint.can_resume(state):
             raise ConfigError(f"this {method} run was stopped at {state.episodes} episodes and cannot resume "
                               "(its learner keeps no state on disk); start it again", source=folder.path)
         return Handle(folder, config, run_experiment(config, str(folder.config_file)), state)
@@ -194,7 +203,14 @@ def advance(handle: Handle, report: Reporter | None = None) -> BaselineState:
         elapsed_before = state.elapsed
 
         def end_round(episodes: int, scored: Sequence[Scored]) -> bool:
-            row = _close_round(handle, stopping, state, episodes, scored)
+            # Ctrl-C while the round's candidates are screened leaves the state as the round
+            # found it: the resumed run plays the round again and must not count it twice.
+            before = (state.episodes, state.best, state.solved, state.finished)
+            try:
+                row = _close_round(handle, stopping, state, episodes, scored)
+            except KeyboardInterrupt:
+                state.episodes, state.best, state.solved, state.finished = before
+                raise
             state.elapsed = elapsed_before + time.perf_counter() - started
             row["elapsed_s"] = round(state.elapsed, 3)
             state.log.append(row)

@@ -22,12 +22,13 @@ from dogbot.validation import Schema, config_error_from, describe, read_json
 FORMAT = "dogbot-baseline"
 VERSION = 1
 METHODS = ("random", "qlearning", "ppo")
+RESUMABLE = ("random", "qlearning")  # PPO's model is not kept: SB3 saves it with cloudpickle
 
 
 @dataclass
 class BaselineState:
     method: str
-    budget: int  # training episodes allowed
+    budget: int  # episodes allowed: training and the candidates' scoring (not validation)
     episodes: int = 0  # training episodes run, the candidates' evaluation episodes included (not validation)
     round: int = 0  # the round to run next
     learner: dict[str, Any] | None = None  # the method's own state at the last round's end (None: cannot resume)
@@ -38,6 +39,13 @@ class BaselineState:
     elapsed: float = 0.0
     log: list[dict[str, Any]] = field(default_factory=list)
     validated: list[dict[str, Any]] = field(default_factory=list)  # the stopping rule's verdicts
+
+
+def can_resume(state: BaselineState) -> bool:
+    """Whether a run stopped in this state can go on: its method keeps its state at each round's
+    end, or it has not trained yet, or it has finished training (only its best's validation may
+    be left). A PPO run killed mid-training, Ctrl-C or not, cannot: it would start untrained."""
+    return state.method in RESUMABLE or state.episodes == 0 or bool(state.finished)
 
 
 def save(path: Path, state: BaselineState) -> None:

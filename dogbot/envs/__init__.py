@@ -17,6 +17,7 @@ except ModuleNotFoundError as error:  # the one line a user needs, not the bare 
                               "pip install 'dogbot[gym]'", name=error.name) from None
 
 from dogbot.envs.maze_env import MazeEnv, experiment_for
+from dogbot.envs.mazes_in_turn import MazesInTurn
 
 ENV_ID = "dogbot/Maze-v0"
 
@@ -24,4 +25,4 @@ if ENV_ID not in gymnasium.registry:
     # No TimeLimit wrapper: the episode's own rules truncate at episode.max_steps.
     gymnasium.register(id=ENV_ID, entry_point="dogbot.envs.maze_env:MazeEnv")
 
-__all__ = ["ENV_ID", "MazeEnv", "experiment_for"]
+__all__ = ["ENV_ID", "MazeEnv", "MazesInTurn", "experiment_for"]

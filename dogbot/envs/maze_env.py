@@ -156,7 +156,8 @@ class MazeEnv(gym.Env[np.ndarray, int]):
     config file or a shipped config's name (default: the paper's settings), a
     family config ("generalist") making the environment a family's; neither: the
     shipped maze1 config. ``split`` ("train" or "test") only for a family.
-    ``experiment=`` gives an ``Experiment`` directly (its mazes fixed).
+    ``experiment=`` gives an ``Experiment`` directly (its mazes fixed); the environment runs
+    its episodes on bodies of its own, so several environments may share one experiment.
     ``render()`` returns a top-down RGB frame: the maze, the path so far, the robot.
     """
 
@@ -189,7 +190,7 @@ class MazeEnv(gym.Env[np.ndarray, int]):
         self._family_experiment = lru_cache(maxsize=MAZE_CACHE)(self._build_experiment)
         self.experiment: Experiment | None = None  # a family's: the current episode's maze
         if self.family is None:
-            self.experiment = experiment if experiment is not None else experiment_for(maze, config)
+            self.experiment = experiment.detached() if experiment is not None else experiment_for(maze, config)
         self.reward_mode = reward
         self.reward_scale = float(reward_scale)
         self.render_mode = render_mode

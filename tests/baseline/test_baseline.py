@@ -52,14 +52,14 @@ def test_a_seed_gives_the_same_run(method, tmp_path):
     assert outcome(other)["log"] != outcome(first)["log"]
 
 
-@pytest.mark.parametrize("method", ["random", "qlearning"])
-def test_a_stopped_run_resumes_exactly(method, tmp_path):
-    whole = run(method, tmp_path / "whole")
+@pytest.mark.parametrize(("method", "config"), [("random", "maze1"), ("qlearning", "maze1"), ("qlearning", "all-mazes")])
+def test_a_stopped_run_resumes_exactly(method, config, tmp_path):
+    whole = run(method, tmp_path / "whole", config=config)
 
     def stop_after_the_first_round(state, row):
         raise KeyboardInterrupt
 
-    handle = prepare(method, "maze1", episodes=BUDGETS[method], seed=3, out=tmp_path / "cut", overrides=CUT)
+    handle = prepare(method, config, episodes=BUDGETS[method], seed=3, out=tmp_path / "cut", overrides=CUT)
     with pytest.raises(KeyboardInterrupt):
         advance(handle, stop_after_the_first_round)
     stopped = outcome(tmp_path / "cut")
@@ -80,6 +80,62 @@ def test_a_stopped_ppo_run_says_it_cannot_resume(tmp_path):
     assert result.exit_code == 1
     assert "cannot resume" in result.output and len(result.output.strip().splitlines()) == 1
     assert "(a PPO run cannot resume: remove it and start it again)" in unfinished_hint(tmp_path / "p")
+    # Killed outright (kill -9, a crash), the run never marked itself stopped: still refused,
+    # where resuming would start an untrained PPO at the old episode count.
+    checkpoint = tmp_path / "p" / "checkpoint.json"
+    checkpoint.write_text(json.dumps({**json.loads(checkpoint.read_text()), "stopped": False}))
+    killed = CliRunner().invoke(main, ["baseline", "ppo", "--resume", str(tmp_path / "p")])
+    assert killed.exit_code == 1 and "cannot resume" in killed.output
+
+
+def test_a_run_stopped_before_its_first_round_resumes_as_a_new_one(tmp_path):
+    whole = run("qlearning", tmp_path / "whole")
+    prepare("qlearning", "maze1", episodes=BUDGETS["qlearning"], seed=3, out=tmp_path / "cut", overrides=CUT)
+    checkpoint = tmp_path / "cut" / "checkpoint.json"  # as Ctrl-C leaves it in round 0: no learner state yet
+    checkpoint.write_text(json.dumps({**json.loads(checkpoint.read_text()), "stopped": True}))
+    result = CliRunner().invoke(main, ["baseline", "qlearning", "--resume", str(tmp_path / "cut"), "--quiet"])
+    assert result.exit_code == 0, result.output
+    assert outcome(tmp_path / "cut") == outcome(whole)
+
+
+def test_ctrl_c_while_a_round_is_screened_does_not_count_the_round_twice(monkeypatch, tmp_path):
+    """The round's episodes are counted when it closes; stopped during its screening, the resumed
+    run plays the round again, and must end as the run that was never stopped."""
+    from dogbot.evolve.robustness import StoppingRule
+
+    whole = run("random", tmp_path / "whole", seed=6)  # seed 6: a table of round 1 reaches the goal
+    real, calls = StoppingRule.screen, []
+
+    def interrupted_once(self, state, key, generation):
+        calls.append(generation)
+        if len(calls) == 1:
+            raise KeyboardInterrupt
+        return real(self, state, key, generation)
+
+    monkeypatch.setattr(StoppingRule, "screen", interrupted_once)
+    handle = prepare("random", "maze1", episodes=BUDGETS["random"], seed=6, out=tmp_path / "cut", overrides=CUT)
+    with pytest.raises(KeyboardInterrupt):
+        advance(handle)
+    assert calls, "no candidate was screened: the test needs a seed whose tables reach the goal"
+    stopped = outcome(tmp_path / "cut")
+    assert stopped["episodes"] == sum(row["evaluations"] for row in stopped["log"])
+    advance(prepare("random", None, resume=tmp_path / "cut"))
+    assert outcome(tmp_path / "cut") == outcome(whole)
+
+
+@pytest.mark.parametrize("method", ["qlearning", pytest.param("ppo", marks=needs_rl)])
+def test_a_learner_trains_in_every_maze_of_a_multi_maze_config(method, monkeypatch, tmp_path):
+    from dogbot.envs import MazeEnv
+
+    real, mazes = MazeEnv.reset, []
+
+    def spy(self, *, seed=None, options=None):
+        mazes.append((options or {}).get("maze", 0))
+        return real(self, seed=seed, options=options)
+
+    monkeypatch.setattr(MazeEnv, "reset", spy)
+    run(method, tmp_path / "r", config="all-mazes")
+    assert set(mazes) == {0, 1, 2}
 
 
 def test_the_best_program_validates_replays_and_builds_a_brain_image(tmp_path):

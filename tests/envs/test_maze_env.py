@@ -238,3 +238,52 @@ def test_a_family_environment_steps_exactly_as_the_runner_in_the_drawn_maze():
 
     endings = assert_steps_as_runner(env, fresh_experiment, range(8), np.random.default_rng(11))
     assert "time" in endings and len(set(limits.values())) > 1  # each maze its own step limit
+
+
+def _poses(env, actions) -> list:
+    """The poses of an episode already reset, one per action until it ends."""
+    poses = []
+    for action in actions:
+        _, _, terminated, truncated, info = env.step(action)
+        poses.append(info["pose"])
+        if terminated or truncated:
+            break
+    return poses
+
+
+def test_environments_made_from_one_experiment_walk_robots_of_their_own():
+    """Stepped in turn, as a vectorised environment steps its copies, two environments of one
+    experiment walk what each walks alone: they must not share the experiment's body."""
+    experiment = experiment_for(config="maze1")
+    rng = np.random.default_rng(3)
+    plans = {5: random_actions(rng, 40), 6: random_actions(rng, 40)}
+    alone = {}
+    for seed, actions in plans.items():
+        env = MazeEnv(experiment=experiment)
+        env.reset(seed=seed)
+        alone[seed] = _poses(env, actions)
+    envs = {seed: MazeEnv(experiment=experiment) for seed in plans}
+    for seed, env in envs.items():
+        env.reset(seed=seed)
+    together: dict[int, list] = {seed: [] for seed in plans}
+    done = dict.fromkeys(plans, False)
+    for i in range(40):
+        for seed, env in envs.items():
+            if not done[seed]:
+                _, _, terminated, truncated, info = env.step(plans[seed][i])
+                together[seed].append(info["pose"])
+                done[seed] = terminated or truncated
+    assert together == alone
+    assert alone[5] != alone[6]
+
+
+def test_mazes_in_turn_gives_each_reset_without_a_maze_the_next_one():
+    from dogbot.envs import MazesInTurn
+
+    env = MazesInTurn(MazeEnv(config="all-mazes"), 3, first=1)
+    names = [m.name for m in env.unwrapped.experiment.mazes]
+    assert len(set(names)) == 3
+    drawn = [env.reset(seed=s)[1]["maze"] for s in range(4)]
+    assert drawn == [names[1], names[2], names[0], names[1]]
+    assert env.reset(seed=0, options={"maze": 0})[1]["maze"] == names[0]  # named: used, the turn kept
+    assert env.reset(seed=0)[1]["maze"] == names[2]
