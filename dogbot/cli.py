@@ -344,7 +344,15 @@ def calibrate(observations, out, radians, port, behaviours, cycles) -> None:  # 
     from dogbot.hardware.calibrate_command import calibrate_command
 
     calibrate_command(observations, out=out, radians=radians, port=port, behaviours=behaviours, cycles=cycles,
-                      ask=lambda question: click.prompt(question, type=str), say=click.echo)
+                      ask=_ask, say=click.echo)
+
+
+def _ask(question: str) -> str:
+    """click's prompt turns Ctrl-C into Abort; the robot session's stop report wants the Ctrl-C."""
+    try:
+        return click.prompt(question, type=str)  # type: ignore[no-any-return]
+    except click.Abort:
+        raise KeyboardInterrupt from None
 
 
 @main.group()

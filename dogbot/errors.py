@@ -29,7 +29,8 @@ class ConfigError(DogbotError):
 
 
 class HardwareError(DogbotError):
-    """The link to the robot or a board failed; the legs have been stopped."""
+    """The link to the robot or a board failed. The host has tried to stop the legs; the
+    message says whether the STOP could be written (``dogbot.hardware.safety``)."""
 
 
 class UsageError(DogbotError):

@@ -1,11 +1,18 @@
-"""Ctrl-C at safe points only.
+"""Ctrl-C (and SIGTERM, SIGHUP) at safe points only.
 
 pymunk runs our contact callbacks inside cffi, which swallows an exception
 raised there: a KeyboardInterrupt arriving mid-step would be lost and leave a
 sensor's contact count wrong, silently. So while ``deferred_interrupts()`` is
 active, SIGINT only sets a flag, and the code raises KeyboardInterrupt itself
 at points where nothing is half done: between steps of an episode, between
-evaluations, between generations.
+evaluations, between generations, and on the hardware link between BUSY polls.
+
+SIGTERM (``kill``, a service manager) and SIGHUP (a closed terminal or SSH
+session) are handled the same way while it is active: without that, Python
+would end without running any ``finally``, so a robot session would leave its
+legs in their last stroke (the boards' watchdog stops them 1 s later) and an
+evolution would lose the generation in progress. ``interruptible()`` lets
+Ctrl-C through at once where the code waits on a person (a prompt).
 """
 
 from __future__ import annotations
@@ -32,18 +39,39 @@ def check_interrupt() -> None:
         raise KeyboardInterrupt
 
 
+DEFERRED = tuple(getattr(signal, name) for name in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, name))
+"""The signals deferred: SIGHUP does not exist on Windows."""
+
+
 @contextmanager
 def deferred_interrupts() -> Iterator[None]:
-    """Defer SIGINT to the next ``check_interrupt()`` (main thread only; elsewhere a no-op)."""
+    """Defer SIGINT, SIGTERM and SIGHUP to the next ``check_interrupt()`` (main thread only;
+    elsewhere a no-op)."""
     global _requested
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGINT, _on_sigint)
+    previous = {signum: signal.signal(signum, _on_sigint) for signum in DEFERRED}
     _requested = False
     try:
         yield
         check_interrupt()
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+
+
+@contextmanager
+def interruptible() -> Iterator[None]:
+    """Inside ``deferred_interrupts()``: Ctrl-C raises at once (a Ctrl-C already pressed, on
+    entry), for code that waits on a person rather than on the simulator."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    check_interrupt()
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
     finally:
         signal.signal(signal.SIGINT, previous)
 

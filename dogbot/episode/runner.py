@@ -11,7 +11,8 @@ The runner does not know whether the body is the simulator or the real robot;
 it calls ``body.halt()`` on every way out, so hardware always ends at STOP.
 Without a referee the goal terms are unknown: ``min_distance`` is NaN and
 ``is_goal`` and ``has_obstacle`` are false.
-Ctrl-C deferred by ``dogbot.interrupt`` takes effect between steps.
+Ctrl-C deferred by ``dogbot.interrupt`` takes effect between steps (on the hardware
+link also between BUSY polls, mid-phase: ``halt()`` then stops the legs).
 
 The rules live in ``Episode``, which a caller can also step itself: the
 Gymnasium environment (``dogbot.envs``) feeds it an agent's actions instead of

@@ -72,8 +72,12 @@ class Link:
         """Put ``word`` on the data lines and pulse nSTROBE; the boards latch it on the edge."""
         self.port.write_data(word)
         self.port.write_control(control_byte(bank=self.bank, strobe=True))
-        self.clock.sleep(STROBE_PULSE_S)
-        self.port.write_control(control_byte(bank=self.bank, strobe=False))
+        try:
+            self.clock.sleep(STROBE_PULSE_S)
+        finally:
+            # Whatever happened in the pulse, release the line: a strobe left asserted would
+            # swallow the edge of the next word, the fail-safe STOP among them.
+            self.port.write_control(control_byte(bank=self.bank, strobe=False))
         self.last_word = word
 
     def busy(self) -> bool:
@@ -117,5 +121,7 @@ class Link:
         return tuple(touched[name] for name in SENSORS)  # type: ignore[return-value]
 
     def stop(self) -> None:
-        """The fail-safe: all-STOP on the data lines, strobed."""
+        """The fail-safe: all-STOP on the data lines, strobed. The strobe is released first, so
+        the STOP's edge is there even when an earlier pulse was left asserted."""
+        self.port.write_control(control_byte(bank=self.bank, strobe=False))
         self.send(ALL_STOP)

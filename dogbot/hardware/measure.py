@@ -23,12 +23,14 @@ from dogbot.errors import ConfigError
 from dogbot.hardware.calibrate import COLUMNS
 from dogbot.hardware.connect import SIM_PORT, open_robot
 from dogbot.hardware.safety import stop_report
+from dogbot.interrupt import check_interrupt, deferred_interrupts, interruptible
 from dogbot.maze.model import Goal, Maze
 from dogbot.robot import Pose
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel
 from dogbot.sim.simulator import MazeSim
 
 Ask = Callable[[str], str]
+"""Asks the user a question; KeyboardInterrupt when they press Ctrl-C instead of answering."""
 Say = Callable[[str], None]
 PoseDeg = tuple[float, float, float]  # x cm, y cm, heading degrees, as written in the CSV
 
@@ -75,18 +77,22 @@ def measure(
         raise ConfigError("already holds observations; --port sim records simulated cycles only into a new file",
                           source=path)
     written = 0
-    with stop_report(port, say) as bodies, open_robot(port, lambda: MazeSim(ROOM, gait), sim_speed=0) as robot:
+    # Signals wait for a safe point (pymunk on --port sim would swallow them, and a strobe must
+    # not be cut short); only a prompt, which waits on the user, takes Ctrl-C at once.
+    with stop_report(port, say) as bodies, open_robot(port, lambda: MazeSim(ROOM, gait), sim_speed=0) as robot, \
+            deferred_interrupts():
         bodies.append(robot.body)
         board = robot.board
-        robot.body.reset(seed)
 
         def pose(question: str) -> PoseDeg:
             if board is None:
-                return _ask_pose(ask, say, question)
+                with interruptible():
+                    return _ask_pose(ask, say, question)
             x, y, heading = board.pose()
             return round(x, 2), round(y, 2), round(math.degrees(heading) % 360, 2)
 
         try:
+            robot.body.reset(seed)  # inside: a link lost here still ends with the STOP
             for behaviour in behaviours:
                 say(f"{behaviour}: {cycles} cycles" + ("" if board else "; place the robot with room to walk"))
                 start = pose(f"{behaviour} start pose (x y heading)")
@@ -97,6 +103,7 @@ def measure(
                     write_text(path, text)
                     written += 1
                     start = end
+                    check_interrupt()
         finally:
             robot.body.halt()
     say(f"{written} cycles recorded in {path} ({'simulated' if port == SIM_PORT else 'measured'})")

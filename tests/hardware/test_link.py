@@ -119,3 +119,41 @@ def test_wait_idle_returns_once_busy_clears(port: PinPort) -> None:
     port.clock.sleep = sleep  # type: ignore[method-assign]
     link.wait_idle(1.0)
     assert 0.1 <= port.clock.now() < 0.11
+
+
+def test_a_stop_after_a_failed_strobe_release_still_gives_the_boards_an_edge(port: PinPort) -> None:
+    """A write that fails while nSTROBE is asserted leaves it asserted; the STOP that follows
+    must release it first, or the boards see no edge and keep the last stroke going."""
+    link = Link(port, port.clock, "fake")
+    write = port.write_control
+    failures = iter([OSError("link hiccup")])
+
+    def release_fails_once(value: int) -> None:
+        if not value & 0x01 and not port.strobe_pin:  # releasing an asserted strobe
+            error = next(failures, None)
+            if error is not None:
+                raise error
+        write(value)
+
+    port.write_control = release_fails_once  # type: ignore[method-assign]
+    with pytest.raises(OSError):
+        link.send(0x69)
+    assert not port.strobe_pin  # left asserted
+    link.stop()
+    edges = [data for _, event, data in port.events if event == "strobe-low"]
+    assert edges[-1] == 0x00 and port.strobe_pin
+
+
+def test_ctrl_c_in_the_strobe_pulse_still_releases_the_line(port: PinPort) -> None:
+    link = Link(port, port.clock, "fake")
+    sleep = port.clock.sleep
+
+    def interrupted(seconds: float) -> None:
+        sleep(seconds)
+        raise KeyboardInterrupt
+
+    port.clock.sleep = interrupted  # type: ignore[method-assign]
+    with pytest.raises(KeyboardInterrupt):
+        link.send(0x69)
+    assert port.strobe_pin
+

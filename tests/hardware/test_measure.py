@@ -78,3 +78,46 @@ def test_virtual_robot_never_appends_to_a_file_of_measurements(tmp_path: Path) -
     with pytest.raises(ConfigError, match="already holds observations; --port sim records simulated cycles only"):
         measure("sim", csv, ["FORW"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT)
     assert csv.read_text() == measured
+
+
+def _real_port(monkeypatch: pytest.MonkeyPatch) -> FakeDevice:
+    device = FakeDevice(status=0xF8)
+    port = device.port()
+    monkeypatch.setattr(ppdev.PpdevPort, "open", classmethod(lambda cls, path: port))
+    monkeypatch.setattr(connect, "WallClock", Clock)
+    return device
+
+
+def test_ctrl_c_at_a_pose_prompt_stops_the_legs_and_keeps_the_rows(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from click.testing import CliRunner
+
+    from dogbot.cli import main
+
+    device = _real_port(monkeypatch)
+    csv = tmp_path / "obs.csv"
+    # Two poses typed, then the input ends: click's prompt says Abort, as on Ctrl-C.
+    result = CliRunner().invoke(main, ["calibrate", str(csv), "--port", "/dev/parport0", "--behaviour", "FORW",
+                                       "--cycles", "3"], input="10 20 90\n10 31 85\n")
+    assert result.exit_code == 130, result.output
+    assert "Error: interrupted on /dev/parport0: all legs STOP (0x00 strobed), port released" in result.output.splitlines()
+    data = [c[2] for c in device.calls if c[1] == ppdev.PPWDATA]
+    assert data[-1] == bytes([ALL_STOP]) and device.closed == [FakeDevice.FD]
+    assert len(read_observations(csv)) == 1  # the cycle measured before the interrupt is kept
+
+
+def test_a_link_lost_as_the_session_starts_still_ends_with_the_stop(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    from dogbot.errors import HardwareError
+    from dogbot.hardware.robot_body import HardwareBody
+
+    device = _real_port(monkeypatch)
+
+    def lost(self, seed=0):  # type: ignore[no-untyped-def]
+        raise HardwareError("link lost: No such device", source="/dev/parport0")
+
+    monkeypatch.setattr(HardwareBody, "reset", lost)
+    with pytest.raises(HardwareError) as caught:
+        measure("/dev/parport0", tmp_path / "obs.csv", ["FORW"], 2, ask=_no_questions, say=lambda line: None)
+    assert str(caught.value).endswith("; all legs STOP (0x00 strobed), port released")
+    data = [c[2] for c in device.calls if c[1] == ppdev.PPWDATA]
+    assert data[-1] == bytes([ALL_STOP])
+

@@ -66,9 +66,12 @@ def _assert_stopped(board: VirtualBoard) -> None:
     assert board.closed
 
 
-def test_sigint_mid_episode_stops_the_legs(best_json: Path, boards: Boards, monkeypatch: pytest.MonkeyPatch) -> None:
-    # A real SIGINT, through the deferred-interrupt handler the replay installs.
-    _hook(monkeypatch, 5, lambda: os.kill(os.getpid(), signal.SIGINT))
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM, signal.SIGHUP], ids=["SIGINT", "SIGTERM", "SIGHUP"])
+def test_a_signal_mid_episode_stops_the_legs(best_json: Path, boards: Boards, monkeypatch: pytest.MonkeyPatch,
+                                             signum: int) -> None:
+    # A real signal, through the deferred-interrupt handler the replay installs: Ctrl-C, kill,
+    # or the terminal closing. Unhandled, SIGTERM and SIGHUP would end Python with no finally.
+    _hook(monkeypatch, 5, lambda: os.kill(os.getpid(), signum))
     lines: list[str] = []
     with pytest.raises(Interrupted) as caught:
         replay(str(best_json), port="sim", sim_speed=0, echo=lines.append)
