@@ -11,7 +11,8 @@ SIGTERM (``kill``, a service manager) and SIGHUP (a closed terminal or SSH
 session) are handled the same way while it is active: without that, Python
 would end without running any ``finally``, so a robot session would leave its
 legs in their last stroke (the boards' watchdog stops them 1 s later) and an
-evolution would lose the generation in progress. ``interruptible()`` lets
+evolution would lose the generation in progress. SIGTERM or SIGHUP that the
+process was started to ignore (``nohup``) stays ignored. ``interruptible()`` lets
 Ctrl-C through at once where the code waits on a person (a prompt).
 """
 
@@ -51,7 +52,10 @@ def deferred_interrupts() -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    previous = {signum: signal.signal(signum, _on_sigint) for signum in DEFERRED}
+    # SIGTERM or SIGHUP the process was started to ignore (nohup) stays ignored: the user asked
+    # for that. SIGINT is taken whatever came before: workers ignore it until they get here.
+    previous = {signum: signal.signal(signum, _on_sigint) for signum in DEFERRED
+                if signum == signal.SIGINT or signal.getsignal(signum) is not signal.SIG_IGN}
     _requested = False
     try:
         yield

@@ -170,3 +170,17 @@ def test_ctrl_c_on_the_command_line(best_json: Path, tmp_path: Path) -> None:
     assert words[-1] == "0x00"
     assert len(words) < 3 * 50  # interrupted early, not at the end of the episode
 
+
+
+def test_a_signal_the_process_ignores_stays_ignored() -> None:
+    """nohup starts a run with SIGHUP ignored; deferring signals must not undo that."""
+    from dogbot.interrupt import deferred_interrupts
+
+    previous = signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    try:
+        with deferred_interrupts():
+            assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGHUP)  # ignored: no KeyboardInterrupt at the block's end
+        assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGHUP, previous)
