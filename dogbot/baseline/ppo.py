@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from dogbot.baseline.run import EndRound, score, training_env
+from dogbot.baseline.run import EndRound, score, scoring_episodes, training_env
 from dogbot.baseline.state import BaselineState
 from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment
@@ -62,7 +62,7 @@ class PPOLearner:
         env = make_vec_env(lambda: training_env(self.experiment, REWARD_SCALE, first_maze=next(made)), n_envs=N_ENVS)
         model = PPO("MlpPolicy", env, n_steps=N_STEPS // N_ENVS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
                     seed=self.experiment.config.seed, device="cpu", verbose=0)
-        trials = self.experiment.config.evolution.trials
+        trials = scoring_episodes(self.experiment.config)  # the episodes one scoring runs
         learner = self
 
         class Rounds(BaseCallback):  # type: ignore[misc]

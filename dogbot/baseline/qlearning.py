@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from dogbot.baseline.run import LEARNING_STREAM, EndRound, score, training_env, training_mazes
+from dogbot.baseline.run import LEARNING_STREAM, EndRound, score, scoring_episodes, training_env, training_mazes
 from dogbot.baseline.state import BaselineState
 from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment, episode_seed
@@ -60,7 +60,7 @@ class QLearning:
         return max(EPSILON_END, 1.0 - (1.0 - EPSILON_END) * episode / max(1.0, EXPLORE * budget))
 
     def run(self, state: BaselineState, end_round: EndRound) -> None:
-        trials = self.experiment.config.evolution.trials
+        trials = scoring_episodes(self.experiment.config)  # the episodes one scoring runs
         seed = self.experiment.config.seed
         while True:
             episodes = min(ROUND, state.budget - state.episodes - trials)

@@ -1,8 +1,8 @@
 """Random search over the policy space the learners search: uniformly random 64-entry tables.
 
 Each round draws ``gp.population`` tables (fewer when the budget is nearly
-spent) and scores each on the round's ``evolution.trials`` episodes, as a
-generation of evolution is scored. Random *programs* (GP's own generator) are
+spent) and scores each on the round's ``evolution.trials`` episodes in each of
+the round's mazes, as a generation of evolution is scored. Random *programs* (GP's own generator) are
 evolution's ``selection.method: random``; a table is what Q-learning and PPO learn.
 """
 
@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from dogbot.baseline.run import EndRound, score
+from dogbot.baseline.run import EndRound, score, scoring_episodes
 from dogbot.baseline.state import BaselineState
 from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment
@@ -32,7 +32,7 @@ class RandomTables:
             self.rng.bit_generator.state = saved["rng"]
 
     def run(self, state: BaselineState, end_round: EndRound) -> None:
-        trials = self.experiment.config.evolution.trials
+        trials = scoring_episodes(self.experiment.config)  # the episodes one scoring runs
         while True:
             tables = min(self.experiment.config.gp.population, (state.budget - state.episodes) // trials)
             if tables < 1:

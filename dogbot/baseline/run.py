@@ -72,6 +72,12 @@ def score(rounds: GenerationDraws, table: Table, round_: int) -> Scored:
     return table, evaluate_key(rounds(round_), ("table", table), round_seeds(rounds.experiment.config, round_))
 
 
+def scoring_episodes(config: ExperimentConfig) -> int:
+    """The episodes one table's scoring runs: ``evolution.trials`` in each maze a generation's
+    program is evaluated in (a family's ``per_generation``, or the maze files)."""
+    return config.evolution.trials * config.mazes_per_evaluation
+
+
 def training_mazes(experiment: Experiment) -> int:
     """How many mazes a training episode chooses among: the config's maze files (a family's
     environment draws its one maze per reset itself)."""
@@ -168,9 +174,9 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     config = baseline_config(load_config(config_file, extra))
     experiment = run_experiment(config, str(config_file))  # a family: generation 0's draw
     budget = episodes if episodes is not None else nominal_budget(config)
-    if budget < config.evolution.trials:
+    if budget < scoring_episodes(config):
         raise ConfigError(f"{budget} episodes cannot score one program on evolution.trials = "
-                          f"{config.evolution.trials}", source="--episodes")
+                          f"{config.evolution.trials} in {config.mazes_per_evaluation} maze(s)", source="--episodes")
     stamp = time.strftime("%Y%m%d-%H%M%S")
     folder = RunFolder(Path(out) if out is not None else Path("runs") / f"{config.name}-{method}-{config.seed}-{stamp}")
     folder.check_new()

@@ -200,3 +200,27 @@ def test_a_family_run_scores_each_round_in_its_draw_and_validates_in_the_test_ma
 def test_the_run_folder_config_names_the_command_that_made_it(tmp_path):
     header = (run("qlearning", tmp_path / "q") / "config.yaml").read_text().splitlines()[0]
     assert header.startswith("# Resolved by dogbot baseline qlearning: every default filled in")
+
+
+@pytest.mark.parametrize(("method", "config"), [("random", "all-mazes"), ("qlearning", "all-mazes"),
+                                                ("random", "family")])
+def test_a_round_counts_every_scoring_episode_in_every_maze(method, config, tmp_path):
+    """A table is scored on evolution.trials episodes in each of the round's mazes; the count
+    (which the budget and Koza's E rest on) holds them all, as evolution's evaluations do."""
+    from dogbot.config import load_config
+
+    from ..evolve.test_family import family_config
+
+    budget = BUDGETS[method]
+    if config == "family":  # two generated mazes a round; long episodes, so one round
+        config, budget = str(family_config(tmp_path)), 40
+    advance(prepare(method, config, episodes=budget, seed=3, out=tmp_path / "r", overrides=CUT))
+    state, stored = outcome(tmp_path / "r"), load_config(tmp_path / "r" / "config.yaml")
+    scored = len(state["best"]["evaluation"]["trials"])  # one table's scoring, every maze
+    assert scored == stored.evolution.trials * stored.mazes_per_evaluation > stored.evolution.trials
+    first = state["log"][0]["evaluations"]
+    if method == "random":
+        assert first == 20 * scored
+    else:
+        assert first == min(100, budget - scored) + scored  # a round's training, then its scoring
+    assert state["episodes"] == sum(row["evaluations"] for row in state["log"]) <= budget
