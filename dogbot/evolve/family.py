@@ -106,11 +106,12 @@ def kept(config: ExperimentConfig, seed: int) -> bool:
     if _family(config).solvable is None:
         return True
     key = (_probe_settings(config), seed)
-    if key not in _KEPT:
+    verdict = _KEPT.get(key)
+    if verdict is None:
         if len(_KEPT) >= _KEPT_MAX:
             _KEPT.clear()
-        _KEPT[key] = probe(config, seed).kept
-    return _KEPT[key]
+        verdict = _KEPT[key] = probe(config, seed).kept
+    return verdict  # (not read back: another thread may clear the memo in between)
 
 
 def _give_up(config: ExperimentConfig, found: int, wanted: int, tried: int, key: str) -> ConfigError:

@@ -42,7 +42,11 @@ def merged(first: Evaluation, more: Evaluation) -> Evaluation:
 
 def episode_bounds(experiment: Experiment) -> tuple[float, float]:
     """The lowest and highest fitness one episode can score, each term at its extremes.
-    ``minDistance`` is at most the start's distance to the goal (the minimum includes it)."""
+    ``minDistance`` is at most the start's distance to the goal (the minimum includes it).
+    A custom fitness (``experiment.score``) has no known bounds: unbounded, so racing on
+    fitness cuts no program before its trials are done."""
+    if experiment.score is not None:
+        return -math.inf, math.inf
     w = experiment.config.fitness.weights()
     farthest = max(_start_distance(experiment, m) for m in range(len(experiment.mazes)))
     spans = [
@@ -93,6 +97,8 @@ class _Race:
         done = math.fsum(t.fitness for t in self.evaluation.trials)
         if self.prior is not None:
             done, total = self.prior.fitness_sum + done, self.prior.trials + total
+        if not left:  # (0 x an infinite bound would be NaN)
+            return done / total, done / total
         return (done + left * low) / total, (done + left * high) / total
 
 

@@ -8,13 +8,15 @@ fitnesses to DEAP's automatic epsilon-lexicase selection: each parent is the
 survivor of the trials taken one at a time in a random order, so programs
 that fail any episode badly are rarely chosen. Its randomness comes from the
 run's ``random.Random`` (DEAP draws from the global ``random`` module, which
-is seeded from it for the call and then restored), so a resumed run selects
-exactly as an uninterrupted one.
+is seeded from it for the call and then restored, under a lock so that runs
+in threads of one process cannot interleave), so a resumed run selects exactly
+as an uninterrupted one.
 """
 
 from __future__ import annotations
 
 import random
+import threading
 from collections.abc import Sequence
 from typing import Any
 
@@ -22,6 +24,9 @@ from deap import tools
 
 from dogbot.evolve.memory import Record
 from dogbot.evolve.scoring import Evaluation
+
+_GLOBAL_RANDOM = threading.Lock()
+"""Held while the global ``random`` state is the lexicase call's own."""
 
 
 def success_rate(evaluation: Evaluation) -> float:
@@ -83,12 +88,14 @@ def lexicase_parents(evaluations: Sequence[Evaluation], k: int, rng: random.Rand
     if len(cases) != 1:
         raise ValueError(f"lexicase needs the same trials for every program, got {sorted(cases)}")
     candidates = [_Candidate(i, tuple(t.fitness for t in e.trials)) for i, e in enumerate(evaluations)]
-    saved = random.getstate()
-    random.seed(rng.getrandbits(64))
-    try:
-        chosen = tools.selAutomaticEpsilonLexicase(candidates, k)
-    finally:
-        random.setstate(saved)
+    seed = rng.getrandbits(64)
+    with _GLOBAL_RANDOM:  # runs in threads of one process (a Dask worker's) take turns
+        saved = random.getstate()
+        random.seed(seed)
+        try:
+            chosen = tools.selAutomaticEpsilonLexicase(candidates, k)
+        finally:
+            random.setstate(saved)
     return [c.index for c in chosen]
 
 

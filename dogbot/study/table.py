@@ -39,11 +39,13 @@ class Group:
 
     @property
     def horizon(self) -> int:
-        """The last generation any finished run reached (at most the budget). Per-generation
+        """The last generation any finished run reached (evolution: at most the budget). Per-generation
         figures stop here: past it nothing changes, and the budget alone may be huge
         (a resume with --generations 1000000000 stores it)."""
         reached = [int(r.log[-1]["generation"]) for r in self.runs if r.log]
-        return min(self.first.generations, max(reached, default=0))
+        last = max(reached, default=0)
+        # A baseline's rounds are bounded by its episode budget, not by the config's generations.
+        return last if self.first.method != "gp" else min(self.first.generations, last)
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,7 @@ gait randomisation; every one deterministic and exact under resume."""
 from __future__ import annotations
 
 import json
+import math
 import random
 
 import pytest
@@ -86,6 +87,27 @@ def test_lexicase_picks_the_best_on_some_case_and_leaves_global_random_alone():
     assert lexicase_parents(evaluations, 200, random.Random(5)) == picks  # the run's rng decides
 
 
+def test_lexicase_in_threads_of_one_process_selects_as_alone():
+    """Runs in threads of one Dask worker each select by lexicase; DEAP's draws come from the
+    global random, which one run seeds for its call. Another run's call must not cut in."""
+    import threading
+
+    rng = random.Random(0)
+    evaluations = [evaluation(*(trial(rng.uniform(-100, 100), False) for _ in range(6))) for _ in range(60)]
+    alone = {seed: lexicase_parents(evaluations, 60, random.Random(seed)) for seed in (1, 2)}
+    together: dict[int, list[list[int]]] = {}
+
+    def select(seed: int) -> None:  # many calls, so the two threads' calls overlap
+        together[seed] = [lexicase_parents(evaluations, 60, random.Random(seed)) for _ in range(40)]
+
+    threads = [threading.Thread(target=select, args=(seed,)) for seed in (1, 2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert together == {seed: [picks] * 40 for seed, picks in alone.items()}
+
+
 @pytest.mark.parametrize(
     "selection",
     [{"method": "truncation", "rank": "success"}, {"method": "lexicase", "rank": "success"}, {"method": "random"}],
@@ -118,19 +140,39 @@ def test_goal_trials_go_to_programs_that_reached_the_goal(tmp_path):
 
 
 class ScriptedEvaluator:
-    """Episode outcomes fixed in advance per program and trial; counts what it is asked."""
+    """Episode outcomes fixed in advance per program and trial; counts what it is asked.
+    A trial scores ``+scale`` at the goal and ``-scale`` elsewhere."""
 
-    def __init__(self, outcomes: dict[str, list[bool]], seeds: list[int]):
+    def __init__(self, outcomes: dict[str, list[bool]], seeds: list[int], scale: float = 1000.0):
         self.outcomes, self.trial_of = outcomes, {seed: i for i, seed in enumerate(seeds)}
         self.asked: dict[str, int] = dict.fromkeys(outcomes, 0)
+        self.scale = scale
 
     def evaluate(self, keys, seeds, experiment=None):
         results = []
         for key in keys:
             self.asked[key] += len(seeds)
             goals = [self.outcomes[key][self.trial_of[s]] for s in seeds]
-            results.append(evaluation(*(trial(1000.0 if g else -1000.0, g, s) for g, s in zip(goals, seeds))))
+            results.append(evaluation(*(trial(self.scale if g else -self.scale, g, s) for g, s in zip(goals, seeds))))
         return results
+
+
+def test_racing_on_a_custom_fitness_cuts_no_program_early(tmp_path):
+    """The paper fitness's bounds do not bound a custom fitness: scored far outside them, a
+    program that racing would cut on those bounds may still become a parent. So nothing is
+    cut before its trials are done."""
+    from dogbot.experiment import episode_seed
+
+    path = write_config(tmp_path, evolution__trials=1, evolution__goal_trials=6, evolution__race=True,
+                        gp={"population": 5, "parents": 2, "offspring": 5, "elite": 1})
+    experiment = Experiment.from_config(load_config(path))
+    experiment.score = lambda result: 0.0  # any custom fitness (the scripted evaluator scores)
+    assert episode_bounds(experiment) == (-math.inf, math.inf)
+    seeds = [episode_seed(7, 0, t) for t in range(6)]
+    outcomes = {"a": [True] * 6, "b": [True] * 6, "e": [True, False, False, False, False, True], "d": [False] * 6}
+    scripted = ScriptedEvaluator(outcomes, seeds, scale=1e9)
+    evaluate_generation(scripted, experiment, list(outcomes), dict.fromkeys(outcomes, 1), 0)
+    assert scripted.asked == {"a": 6, "b": 6, "e": 6, "d": 1}
 
 
 def test_racing_stops_programs_that_cannot_enter_the_parents(tmp_path):

@@ -210,3 +210,20 @@ def test_report_figures_cost_the_generations_that_ran_not_the_stored_budget(tmp_
     group, = group_runs([read_run(tmp_path / "r" / f"s{seed}") for seed in (0, 1)])
     assert len(success_curve(group)) == 6 and len(best_by_generation(group)) == 6
     assert summarise(group).effort.generation == 2
+
+
+def test_a_baselines_curves_run_to_its_last_round_not_to_the_configs_generations(tmp_path):
+    """A baseline runs rounds until its episode budget is spent, many more than the config's
+    generations: its success curve must reach the round that solved it."""
+    import dataclasses
+
+    write_run(tmp_path / "r" / "s0", generations=5, solved_at=2)
+    write_run(tmp_path / "r" / "s1", seed=1, generations=5)
+    records = [read_run(tmp_path / "r" / f"s{seed}") for seed in (0, 1)]
+    rounds = [dict(records[0].log[0], generation=g) for g in range(13)]
+    baseline = [dataclasses.replace(r, method="qlearning", log=rounds, budget=3000,
+                                    solved_generation=12 if i == 0 else None) for i, r in enumerate(records)]
+    group, = group_runs(baseline)
+    curve = success_curve(group)
+    assert len(curve) == 13 and curve[11] == 0.0 and curve[12] == 0.5
+    assert len(best_by_generation(group)) == 13
