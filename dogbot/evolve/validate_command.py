@@ -67,7 +67,7 @@ def validate_command(
     if loaded.note:
         echo(loaded.note)
     overrides = parse_settings(settings)
-    if family is not None or loaded.config.family is not None:
+    if family is not None or (loaded.config.family is not None and not mazes):  # --maze: those mazes instead
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
         experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes)

@@ -17,6 +17,7 @@ from dogbot.binomial import wilson_interval
 from dogbot.config import ExperimentConfig, load_config
 from dogbot.errors import ConfigError
 from dogbot.evolve.validation import Counts, ValidationResult
+from dogbot.maze.family import MazeFamily
 from dogbot.resources import resolve_config
 
 PER_MAZE_ROWS = 10  # up to this many test mazes, each gets its own line
@@ -32,9 +33,20 @@ def family_config(record_config: ExperimentConfig, family_file: str | None) -> E
     source = load_config(path)
     if source.family is None:
         raise ConfigError("not a maze family config (its maze: names files)", source=path, key="maze")
+    trained = record_config.family
+    if trained is not None and _same_mazes(trained, source.family):
+        (first, last), (low, high) = source.family.test, trained.train
+        if first <= high and low <= last:
+            raise ConfigError(f"test seeds {first}-{last} overlap the seeds {low}-{high} the program was trained on "
+                              "(the same generator, so the same mazes): they are not unseen", source=path, key="maze.test")
     evolution = record_config.evolution.model_copy(update={"validation": source.evolution.validation})
     return record_config.model_copy(update={"maze": source.maze.model_copy(update={"drawn": []}),
                                             "maze_sha256": None, "episode": source.episode, "evolution": evolution})
+
+
+def _same_mazes(a: MazeFamily, b: MazeFamily) -> bool:
+    """Whether one seed gives the same maze in both families (their geometry agrees)."""
+    return (a.cell, a.fillet, a.goal_radius) == (b.cell, b.fillet, b.goal_radius)
 
 
 def _share(successes: int, trials: int) -> tuple[str, str]:

@@ -104,9 +104,10 @@ class MazeFamily(Schema):
         if self.train[1] - self.train[0] + 1 < self.per_generation:
             raise ValueError(f"per_generation: {self.per_generation} mazes per generation, but train holds "
                              f"{self.train[1] - self.train[0] + 1} seeds")
-        for option, problem in MazeParameters(0, self.cols[1], self.rows[1], self.cell, self.fillet,
-                                              self.goal_radius).problems():
-            raise ValueError(f"{option}: {problem}")
+        # The smallest and the largest grid the ranges can draw (cols and rows are drawn apart).
+        for cols, rows in ((self.cols[0], self.rows[0]), (self.cols[1], self.rows[1])):
+            for option, problem in MazeParameters(0, cols, rows, self.cell, self.fillet, self.goal_radius).problems():
+                raise ValueError(f"{option}: {problem}" + (f" ({cols} x {rows} can be drawn)" if option == "cols" else ""))
         return self
 
     def seeds(self, split: str) -> tuple[int, int]:

@@ -66,8 +66,9 @@ def min_cell(wall_thickness: float = WALL_THICKNESS) -> float:
 
 def max_fillet(cell: float, wall_thickness: float = WALL_THICKNESS) -> float:
     """The longest fillet leg that keeps the robot spinning at a cell's centre clear of it:
-    the diagonal lies (cell/2 - t/2)·√2 - leg/√2 from the centre."""
-    return cell - wall_thickness - SPIN_RADIUS * math.sqrt(2)
+    the diagonal's centre line lies (cell/2 - t/2)·√2 - leg/√2 from the centre, and its face
+    t/2 nearer (the loader checks the body against the faces)."""
+    return cell - wall_thickness - (SPIN_RADIUS + wall_thickness / 2) * math.sqrt(2)
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from dogbot.words import count
 
 HEADER = ("config", "runs", "solved", "success rate (95 % CI)", "median generations to success",
           "median episodes to success", "E (z = 99 %)", "median best fitness", "passes validation",
-          "median validation rate", "search", "median test mazes passed", "E in episodes (z = 99 %)", "episode budget")
+          "median validation rate", "search", "median validation mazes passed", "E in episodes (z = 99 %)", "episode budget")
 
 
 def build_report(directories: Sequence[str], out: str | Path | None = None,
@@ -156,9 +156,11 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "of its validation episodes, out of the runs whose best program was validated; median validation rate: "
               "over those best programs. Runs from before validation are flagged below and counted in neither. "
               "Search: GP, or random search (selection.method: random: fresh random programs every generation, the "
-              "same evaluation budget), the yardstick a GP config is read against, or the baseline's method. Median test mazes passed: for a "
-              "maze family, the share of its unseen test mazes in which the best program passes validation "
-              "(evolution.validation.mazes, min_rate), median over the runs. "
+              "same evaluation budget), the yardstick a GP config is read against, or the baseline's method. Median validation mazes passed: for a "
+              "maze family, the share of the test mazes validation runs in (the first evolution.validation.mazes "
+              "of its test seeds, never trained on) in which the best program passes (min_rate), median over the "
+              "runs. A solved run's winner was chosen there, so for mazes it has not met run "
+              "`dogbot validate BEST --family CONFIG --skip-mazes N`. "
               "Baselines (`dogbot baseline`; the method follows the config's name): random 64-entry tables, "
               "tabular Q-learning, PPO; their generations are rounds, and they have no E in individuals. "
               "E in episodes: Koza's measure with time counted in episodes, min over e of e·R(z), P(e) the share "

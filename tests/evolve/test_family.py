@@ -55,6 +55,13 @@ def test_overlapping_or_reversed_ranges_are_one_line_naming_the_key(tmp_path, tr
     assert str(caught.value).startswith(f"{path}: {message}") and "\n" not in str(caught.value)
 
 
+def test_a_size_range_whose_smallest_grid_is_no_maze_is_refused(tmp_path):
+    path = family_config(tmp_path, maze={**FAMILY, "cols": [1, 2], "rows": 1})
+    with pytest.raises(ConfigError) as caught:
+        load_config(path)
+    assert str(caught.value) == f"{path}: maze: cols: a maze needs at least two cells (1 x 1 can be drawn)"
+
+
 def test_draws_come_from_their_ranges_and_depend_on_seed_and_generation_only(tmp_path):
     config = load_config(family_config(tmp_path))
     first = generation_seeds(config, 0)
@@ -135,6 +142,23 @@ def test_validate_family_is_the_same_for_1_and_2_workers(tmp_path):
     own = []
     validate_command(best, echo=own.append)
     assert own[-1].startswith("reproduces the record's validation (")
+
+
+def test_a_family_program_validates_in_the_mazes_given_and_not_in_test_mazes_that_it_trained_on(tmp_path):
+    path = family_config(tmp_path)
+    run(path, tmp_path / "run", workers=1)
+    best = str(tmp_path / "run" / "best.json")
+    lines: list[str] = []
+    result = validate_command(best, mazes=["maze1"], trials=2, echo=lines.append)
+    assert [m.name for m in result.mazes] == ["maze1"] and lines[1].startswith("maze1: ")
+    # A family config whose test seeds are this program's training seeds, in the same geometry.
+    overlapping = tmp_path / "other"
+    overlapping.mkdir()
+    other = family_config(overlapping, maze={**FAMILY, "train": [20000, 29999], "test": [0, 99]})
+    with pytest.raises(ConfigError) as caught:
+        validate_command(best, family=str(other), trials=2)
+    assert str(caught.value) == (f"{other}: maze.test: test seeds 0-99 overlap the seeds 0-9999 the program was "
+                                 "trained on (the same generator, so the same mazes): they are not unseen")
 
 
 def test_validate_family_takes_a_family_config_for_a_file_maze_program(tmp_path, small_config):

@@ -17,6 +17,7 @@ from dogbot.maze.generate import (
     _walled,
     generate,
     layout,
+    max_fillet,
 )
 from dogbot.maze.loader import load_maze
 
@@ -53,6 +54,18 @@ def test_every_file_passes_the_loader_and_is_the_generated_maze(tmp_path, cols, 
         assert loaded == made.maze() and loaded.sha256 == made.maze().sha256
         # Wide enough to spin in place everywhere on the way (hull half diagonal plus half a wall).
         assert reachable(loaded, clearance=SPIN_RADIUS + loaded.wall_thickness / 2)
+
+
+@pytest.mark.parametrize("cell", [40.5, 50.0, 70.0, 100.0])
+def test_the_longest_fillet_allowed_still_passes_the_loader(tmp_path, cell):
+    """The limit is the fillet's face clearing the robot spinning at a cell centre; the start
+    cell always has one in the outer corner, so a limit measured to the centre line wrote
+    files the loader refused."""
+    parameters = MazeParameters(3, 3, 3, cell=cell, fillet=max_fillet(cell), goal_radius=10)
+    assert not list(parameters.problems())
+    path = tmp_path / "m.yaml"
+    path.write_text(generate(parameters).yaml())
+    load_maze(path)  # every check of the loader
 
 
 def test_a_fillet_in_every_concave_corner_and_nowhere_else():
