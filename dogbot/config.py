@@ -433,6 +433,8 @@ def parse_settings(settings: Sequence[str]) -> dict[str, Any]:
         key, sep, value = item.partition("=")
         if not sep or not key.strip():
             raise UsageError(f"expected KEY=VALUE, got {item!r}", source="--set")
+        if "" in (part.strip() for part in key.split(".")):
+            raise UsageError(f"{key.strip()!r}: an empty name between dots", source="--set")
         try:
             parsed[key.strip()] = yaml.safe_load(value)
         except yaml.YAMLError as error:

@@ -59,6 +59,8 @@ def is_baseline(data: Any) -> bool:
 def load(path: Path) -> BaselineState:
     data = read_json(path, missing="no checkpoint here: not a run folder, or the run never started")
     if not is_baseline(data):
+        if isinstance(data, dict) and "checkpoint_version" in data:
+            raise ConfigError(f"holds an evolution run, not a baseline: dogbot evolve --resume {path.parent}", source=path)
         raise ConfigError(f"expected a {FORMAT} checkpoint, got {describe(data)}", source=path)
     if data.get("version") != VERSION:
         raise ConfigError(f"unsupported version {data.get('version')!r}, expected {VERSION}", source=path, key="version")

@@ -34,7 +34,7 @@ from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.logrow import csv_columns
 from dogbot.maze.model import Maze
 from dogbot.programfile import hall_record, program_record
-from dogbot.validation import read_yaml
+from dogbot.validation import read_text, read_yaml
 
 MAZE_COPY = "maze.yaml"
 FITNESS_NAME = "fitness.txt"
@@ -70,7 +70,7 @@ class RunFolder:
     def fitness_name(self) -> str | None:
         """The custom fitness the run was started with, or None for the config's (the paper's)."""
         path = self.path / FITNESS_NAME
-        return path.read_text().strip() if path.exists() else None
+        return read_text(path).strip() if path.exists() else None
 
     def check_new(self) -> None:
         """Refuse a folder that holds a run already (before anything is written into it)."""

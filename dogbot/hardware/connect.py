@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -10,6 +11,7 @@ from pathlib import Path
 from typing import TextIO
 
 from dogbot.episode.body import Referee
+from dogbot.errors import OutputError
 from dogbot.hardware.link import Link, WallClock
 from dogbot.hardware.robot_body import HardwareBody
 from dogbot.hardware.virtual_board import SimClock, VirtualBoard
@@ -50,12 +52,23 @@ def open_robot(
     latched word to, as it happens (a live log, so not written atomically);
     ``also``: the other ports the caller takes (``brain-sim``), named when a port is not there.
     """
-    trace_file: TextIO | None = open(trace, "a", encoding="utf-8", buffering=1) if trace else None  # noqa: SIM115
+    try:
+        trace_file: TextIO | None = open(trace, "a", encoding="utf-8", buffering=1) if trace else None  # noqa: SIM115
+    except OSError as error:
+        raise OutputError(error.strerror or str(error), source=trace) from None
     try:
         if port == SIM_PORT:
+            broken: list[OutputError] = []
+
             def record(t: float, word: int) -> None:
                 assert trace_file is not None
-                trace_file.write(f"{t:.4f} 0x{word:02X}\n")
+                if broken:
+                    return  # said once; the STOP that follows must still reach the legs
+                try:
+                    trace_file.write(f"{t:.4f} 0x{word:02X}\n")
+                except OSError as error:  # disk full, say: the file's name, not a bare errno line
+                    broken.append(OutputError(error.strerror or str(error), source=trace))
+                    raise broken[0] from None
 
             clock = SimClock(sim_speed if sim_speed > 0 else math.inf)
             board = VirtualBoard(make_sim(), clock, record if trace_file else None)
@@ -78,4 +91,8 @@ def open_robot(
                 yield Robot(HardwareBody(Link(device, WallClock(), port)), port)
     finally:
         if trace_file is not None:
-            trace_file.close()
+            try:
+                trace_file.close()
+            except OSError as error:  # the last lines could not be flushed: one line, naming the file
+                if sys.exc_info()[0] is None:  # (an error already on its way out is the one to tell)
+                    raise OutputError(error.strerror or str(error), source=trace) from None

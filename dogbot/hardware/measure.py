@@ -28,6 +28,7 @@ from dogbot.maze.model import Goal, Maze
 from dogbot.robot import Pose
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel
 from dogbot.sim.simulator import MazeSim
+from dogbot.validation import read_text
 
 Ask = Callable[[str], str]
 """Asks the user a question; KeyboardInterrupt when they press Ctrl-C instead of answering."""
@@ -71,7 +72,7 @@ def measure(
 ) -> int:
     """Run ``cycles`` cycles of each behaviour; append one CSV row per cycle. Returns the rows written."""
     path = Path(observations_csv)
-    text = path.read_text(encoding="utf-8") if path.exists() else ",".join(COLUMNS) + "\n"
+    text = read_text(path) if path.exists() else ",".join(COLUMNS) + "\n"
     if port == SIM_PORT and text.strip().splitlines()[1:]:
         # Simulated cycles appended to measured ones would be fitted together as one robot.
         raise ConfigError("already holds observations; --port sim records simulated cycles only into a new file",

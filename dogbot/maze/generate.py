@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dogbot.maze.model import Goal, Maze, Wall
+from dogbot.maze.schema import MAX_SIDE
 from dogbot.robot import HALF_L, HALF_W, Pose
 
 WALL_THICKNESS = 2.0
@@ -91,9 +92,13 @@ class MazeParameters:
                 yield name, f"must be 1 to {MAX_CELLS}, got {value}"
         if self.cols * self.rows < 2:
             yield "cols", "a maze needs at least two cells"
+        longest = max(self.cols, self.rows, 1)
         if not self.cell >= min_cell():
             yield "cell", (f"must be at least {min_cell():.1f} cm (the robot spinning in place sweeps a circle "
                            f"of {2 * SPIN_RADIUS:.1f} cm, plus the wall), got {self.cell:g}")
+        elif not self.cell * longest <= MAX_SIDE:  # (inf and nan too)
+            yield "cell", (f"must be at most {MAX_SIDE / longest:g} cm for {longest} cells in a row (a maze side is "
+                           f"at most {MAX_SIDE:g} cm), got {self.cell:g}")
         elif not 0 <= self.fillet <= max_fillet(self.cell):
             yield "fillet", f"must be 0 to {max_fillet(self.cell):.1f} cm for {self.cell:g} cm cells, got {self.fillet:g}"
         if not 0 < self.goal_radius <= self.cell / 2 - WALL_THICKNESS / 2:

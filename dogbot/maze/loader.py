@@ -34,6 +34,8 @@ def load_maze(path: str | Path) -> Maze:
     if not isinstance(data, dict):
         what = "the file is empty" if data is None else f"expected a mapping of maze keys, got {describe(data)}"
         raise ConfigError(what, source=path)
+    if "maze" in data and "walls" not in data and "grid" not in data:
+        raise ConfigError("a config, not a maze file (its maze: names the maze)", source=path)
     if "grid" in data:
         maze = _from_grid(data, raw, path)
     else:

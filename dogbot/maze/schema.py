@@ -34,8 +34,9 @@ def _exactly(count: int) -> Callable[[Any], Any]:
 
 
 WallSpec = Annotated[tuple[Number, Number, Number, Number], BeforeValidator(_exactly(4))]
-Side = Annotated[Length, Field(le=2000)]
-"""A maze side: at most 20 m, so a free-space grid stays small."""
+MAX_SIDE = 2000.0
+"""cm: a maze side is at most 20 m, so a free-space grid stays small."""
+Side = Annotated[Length, Field(le=MAX_SIDE)]
 BoundsSpec = Annotated[tuple[Side, Side], BeforeValidator(_exactly(2))]
 
 

@@ -224,3 +224,16 @@ def test_a_round_counts_every_scoring_episode_in_every_maze(method, config, tmp_
     else:
         assert first == min(100, budget - scored) + scored  # a round's training, then its scoring
     assert state["episodes"] == sum(row["evaluations"] for row in state["log"]) <= budget
+
+
+def test_resuming_an_evolution_run_as_a_baseline_points_to_evolve(tmp_path):
+    out = tmp_path / "gp"
+    evolved = CliRunner().invoke(main, ["evolve", "maze1", "--out", str(out), "--generations", "0", "--quiet",
+                                        "--set", "gp.population=8", "--set", "gp.parents=6", "--set", "gp.offspring=8",
+                                        "--set", "gp.elite=2", "--set", "evolution.validation.trials=5"])
+    assert evolved.exit_code == 0, evolved.output
+    result = CliRunner().invoke(main, ["baseline", "random", "--resume", str(out)])
+    assert result.exit_code == 1
+    assert result.output == (f"Error: {out / 'checkpoint.json'}: holds an evolution run, not a baseline: "
+                             f"dogbot evolve --resume {out}\n")
+

@@ -201,3 +201,27 @@ def test_an_existing_run_is_never_cleaned_away(small_config: Path, tmp_path: Pat
     result = _evolve(str(small_config), "--out", str(folder), "-q")
     assert result.output == f"Error: {folder}: already holds a run; use --resume to continue it\n"
     assert sorted(p.name for p in folder.iterdir()) == files
+
+
+def test_a_setting_with_an_empty_name_between_dots_is_a_usage_error(small_config: Path, tmp_path: Path) -> None:
+    result = _evolve(str(small_config), "--out", str(tmp_path / "run"), "--set", "gp..offspring=3")
+    assert result.exit_code == 2
+    assert result.output == "Error: --set: 'gp..offspring': an empty name between dots\n"
+
+
+def test_a_damaged_fitness_name_is_one_line_on_resume(small_config: Path, tmp_path: Path) -> None:
+    out = tmp_path / "run"
+    assert _evolve(str(small_config), "--out", str(out), "--generations", "0", *QUICK).exit_code == 0
+    (out / "fitness.txt").write_bytes(b"\xff\xfe")
+    result = _evolve("--resume", str(out), "--generations", "1")
+    assert result.exit_code == 1
+    assert result.output == f"Error: {out / 'fitness.txt'}: not utf-8 text\n"
+
+
+def test_a_config_given_as_a_maze_says_so() -> None:
+    from dogbot.resources import resolve_config
+
+    config = resolve_config("maze1")
+    result = CliRunner().invoke(main, ["maze", "show", str(config)])
+    assert result.exit_code == 1
+    assert result.output == f"Error: {config}: a config, not a maze file (its maze: names the maze)\n"

@@ -121,3 +121,11 @@ def test_a_link_lost_as_the_session_starts_still_ends_with_the_stop(tmp_path: Pa
     data = [c[2] for c in device.calls if c[1] == ppdev.PPWDATA]
     assert data[-1] == bytes([ALL_STOP])
 
+
+def test_observations_that_are_not_text_are_one_line(tmp_path: Path) -> None:
+    csv = tmp_path / "obs.csv"
+    csv.write_bytes(b"\xff\xfe\x00\n")
+    with pytest.raises(ConfigError) as caught:
+        measure("sim", csv, ["FORW"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT)
+    assert str(caught.value) == f"{csv}: not utf-8 text"
+

@@ -184,3 +184,13 @@ def test_a_signal_the_process_ignores_stays_ignored() -> None:
         assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
     finally:
         signal.signal(signal.SIGHUP, previous)
+
+
+def test_a_trace_that_cannot_be_written_names_it_and_the_legs_still_stop(best_json: Path, boards: Boards) -> None:
+    from dogbot.errors import OutputError
+
+    with pytest.raises(OutputError) as caught:
+        replay(str(best_json), port="sim", sim_speed=0, trace="/dev/full", echo=lambda line: None)
+    assert str(caught.value) == "/dev/full: No space left on device"
+    _assert_stopped(boards[0])
+

@@ -91,7 +91,8 @@ def test_a_fillet_in_every_concave_corner_and_nowhere_else():
 @pytest.mark.parametrize(
     "parameters, option",
     [(MazeParameters(0, 4, 4, cell=30), "cell"), (MazeParameters(0, 4, 4, fillet=60), "fillet"),
-     (MazeParameters(0, 0, 4), "cols"), (MazeParameters(0, 1, 1), "cols"), (MazeParameters(0, 4, 4, goal_radius=40), "goal_radius")],
+     (MazeParameters(0, 0, 4), "cols"), (MazeParameters(0, 1, 1), "cols"), (MazeParameters(0, 4, 4, goal_radius=40), "goal_radius"),
+     (MazeParameters(0, 20, 3, cell=150), "cell"), (MazeParameters(0, 2, 2, cell=float("inf")), "cell")],
 )
 def test_impossible_parameters_are_named(parameters, option):
     assert [name for name, _ in parameters.problems()][:1] == [option]
