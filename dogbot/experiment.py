@@ -195,10 +195,13 @@ class Experiment:
 
     def _ready(self, body: Body, seed: int) -> None:
         randomize = self.config.robot.randomize
-        if randomize is not None and isinstance(body, MazeSim):
+        # The simulator itself, or the one a simulated robot drives through its link or its
+        # brain board (--port sim, brain-sim): the same robot, so the same drawn gait.
+        sim = body if isinstance(body, MazeSim) else getattr(body, "simulator", None)
+        if randomize is not None and isinstance(sim, MazeSim):
             # The episode's own robot: gait means drawn from its seed (the
             # simulator's noise stream is left as it is).
-            body.gait = episode_gait(self.config.robot.gait_model(), randomize.step, randomize.turn, seed)
+            sim.gait = episode_gait(self.config.robot.gait_model(), randomize.step, randomize.turn, seed)
 
     def fitness(self, result: EpisodeResult) -> float:
         if self.score is not None:

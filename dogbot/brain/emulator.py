@@ -177,6 +177,11 @@ class BrainSimBody:
         self._previous: str | None = None
         """The behaviour of the last cycle (None: none since the reset)."""
 
+    @property
+    def simulator(self) -> MazeSim:
+        """The simulated robot the emulated boards drive."""
+        return self.sim
+
     def _rig(self) -> BrainRig:
         if self.rig is None:
             raise HardwareError("the brain has not been reset", source=BRAIN_SIM_PORT)
@@ -294,6 +299,7 @@ def open_brain_sim(
     """
     from dogbot.brain.image import image_for_tree
 
-    image = image_for_tree(tree, typing, experiment.config.episode.limits(), source=source, check_size=False)
+    # The maze's own step limit (episode.steps_per_metre), the one the host's runner applies.
+    image = image_for_tree(tree, typing, experiment.limits(0), source=source, check_size=False)
     body = BrainSimBody(image, experiment.make_body())
     return BrainChooser(body), body, image

@@ -47,6 +47,11 @@ class HardwareBody:
         self.previous: str | None = None
         """The behaviour of the last cycle played (None: the legs are at their start phase)."""
 
+    @property
+    def simulator(self) -> object | None:
+        """The simulated robot behind the link (``--port sim``: the virtual board's), None on hardware."""
+        return getattr(self.tracker, "sim", None)
+
     def _observe(self) -> Observation:
         sensors = self.link.read_sensors()
         if self.tracker is None:

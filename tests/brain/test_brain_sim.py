@@ -186,3 +186,24 @@ def test_driving_the_sensor_lines_as_outputs_is_caught(experiment: Experiment) -
     rig.board.reset_through(0xFFFA)
     with pytest.raises(PinConflict, match="drives PC pins"):
         rig.run_for(0.01)
+
+
+def test_brain_sim_walks_the_host_runs_episode_with_a_drawn_gait_and_the_mazes_step_limit() -> None:
+    """--port brain-sim on a config with robot.randomize and episode.steps_per_metre: the same
+    gait draw as the simulator, and the brain ends by time when the host's runner does."""
+    from dogbot.brain.emulator import open_brain_sim
+    from dogbot.config import load_config
+    from dogbot.evolve.reference import _tree
+    from dogbot.resources import resolve_config
+
+    config = load_config(resolve_config("maze2-randomized"), {"episode.steps_per_metre": 5, "episode.max_steps": 100})
+    experiment = Experiment.from_config(config)
+    assert experiment.limits(0).max_steps < config.episode.max_steps  # the maze's own limit is shorter
+    tree = _tree(["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"])
+    for seed in (3, 7):
+        host = experiment.run(controller_for(behaviour_key(tree, "strict")), seed)
+        chooser, body, _ = open_brain_sim(tree, "strict", experiment, "test")
+        brain = experiment.run(chooser, seed, body=body, referee=body.sim)
+        assert brain.trajectory == host.trajectory and brain.stop_reason == host.stop_reason
+        body.check_end(brain.stop_reason)
+

@@ -190,3 +190,20 @@ def test_the_body_resyncs_before_a_change_of_behaviour_and_stops_on_halt(board: 
     assert board.latched == [stop, *g["FORW"], *g["FORW"], stop, *g["LEFT"], stop, stop, *g["LEFT"],
                              stop, *g["RIGHT"], stop, *g["BACK"], *g["BACK"], stop]
     assert board.cycles == plan and body.previous is None
+
+
+def test_port_sim_draws_the_episodes_gait_as_the_simulator_does() -> None:
+    """With robot.randomize each episode's gait means come from its seed; the virtual robot is
+    the same robot, so it walks the same path (it used to keep the config's gait)."""
+    from dogbot.config import load_config
+    from dogbot.evolve.reference import WALL_FOLLOWER, program_key
+    from dogbot.resources import resolve_config
+
+    experiment = Experiment.from_config(load_config(resolve_config("maze2-randomized")))
+    assert experiment.config.robot.randomize is not None
+    controller = controller_for(program_key(WALL_FOLLOWER))
+    for seed in (3, 7):
+        plain = experiment.run(controller, seed)
+        board = VirtualBoard(experiment.make_body())
+        robot = experiment.run(controller, seed, body=HardwareBody(Link(board, board.clock, "sim"), board), referee=board)
+        assert robot.trajectory == plain.trajectory
