@@ -3,8 +3,10 @@
 Per board: download the talker through the bootstrap ROM, program the leg
 image (with the board's leg-id byte patched in) block by block, each block read
 back by the talker and compared here, then read the whole image back once more.
-Every failure is one HardwareError line that says whether the EEPROM was left
-untouched or incomplete; the serial port is closed on every path.
+Every failure, a serial adapter unplugged mid-flash included, is one
+HardwareError line that says whether the EEPROM was left untouched or
+incomplete; the serial port is closed on every path. The entry's first bytes
+are a ``bra *`` trap until everything else is written and read back.
 """
 
 from __future__ import annotations
@@ -48,7 +50,18 @@ def load_talker(images_dir: Path) -> bytes:
 
 TRAP = bytes([0x20, 0xFE])
 """``bra *`` at the entry while the rest is written: a board whose flash was cut
-short sits still at reset (no servo pulses) instead of running half an image."""
+short sits still at reset (no servo pulses) instead of running half an image.
+With the COP enabled (``--enable-cop``, for good) it does not: the COP resets the
+spinning trap after 16 ms into a RAM vector the firmware never got to fill
+(firmware/README.md says so)."""
+
+TTY_ERRORS: tuple[type[BaseException], ...] = (OSError,)  # pyserial's SerialException is one
+try:
+    import termios
+
+    TTY_ERRORS += (termios.error,)  # a hung-up tty's flush (not an OSError)
+except ImportError:  # not on Windows
+    pass
 
 
 def _incomplete(done: int, total: int) -> str:
@@ -79,18 +92,23 @@ def program(talker: Talker, image: bincopy.BinFile, retries: int) -> int:
     entry_at, first = todo[0]
     if entry_at != p.EEPROM_BASE or len(first) < len(TRAP):
         raise ConfigError(f"the leg image must start at ${p.EEPROM_BASE:04X}")
+    trapped = [(address, TRAP + data[len(TRAP):] if index == 0 else data) for index, (address, data) in enumerate(todo)]
     done = 0
     try:
         _write_block(talker, entry_at, TRAP, retries, done, total)
-        for index, (address, data) in enumerate(todo):
-            _write_block(talker, address, TRAP + data[len(TRAP):] if index == 0 else data, retries, done, total)
+        for address, data in trapped:
+            _write_block(talker, address, data, retries, done, total)
             done += len(data)
-        _write_block(talker, entry_at, first[: len(TRAP)], retries, done - len(TRAP), total)
-        for address, data in todo:  # a last pass: later writes must not have disturbed earlier ones
+        # A last pass while the entry is still the trap: later writes must not have disturbed
+        # earlier ones, and a board that fails it must not run what it holds.
+        for address, data in trapped:
             if talker.with_retries(retries, p.CMD_READ, address, len(data)) != data:
                 raise HardwareError(f"final read-back of ${address:04X} differs from the image; {_incomplete(0, total)}")
+        _write_block(talker, entry_at, first[: len(TRAP)], retries, done - len(TRAP), total)  # the entry last
     except LinkError as error:
         raise HardwareError(f"{error}, {retries} retries failed; {_incomplete(done, total)}") from None
+    except TTY_ERRORS as error:  # the adapter unplugged, say
+        raise HardwareError(f"the serial link failed ({error}); {_incomplete(done, total)}") from None
     except KeyboardInterrupt:
         raise HardwareError(f"interrupted; {_incomplete(done, total)}") from None
     return total
@@ -109,7 +127,7 @@ def enable_cop(talker: Talker, retries: int) -> str:
             return f"CONFIG ${old:02X}: COP already enabled"
         new = old & ~p.CONFIG_NOCOP & 0xFF
         got = talker.with_retries(retries, p.CMD_WRITE, p.CONFIG_ADDRESS, bytes([new]))[0]
-    except LinkError as error:
+    except (LinkError, *TTY_ERRORS) as error:
         raise HardwareError(f"{error} while programming CONFIG; the leg image is complete, CONFIG may not be") from None
     if got not in (old, new):
         raise HardwareError(f"CONFIG reads ${got:02X} after programming ${new:02X} (was ${old:02X}): check it before reset")
@@ -124,6 +142,8 @@ def download(talker: Talker, code: bytes, retries: int, ask: Callable[[str], Non
             return
         except KeyboardInterrupt:
             raise HardwareError("interrupted during the talker download; EEPROM untouched") from None
+        except TTY_ERRORS as error:
+            raise HardwareError(f"the serial link failed ({error}) during the talker download; EEPROM untouched") from None
         except HardwareError as error:
             if attempt == retries:
                 raise HardwareError(f"{error.message} ({retries + 1} attempts); EEPROM untouched") from None
@@ -158,8 +178,11 @@ def flash_image(port: str, label: str, baud: int, image: bincopy.BinFile, talker
         except HardwareError as error:
             raise HardwareError(error.message, source=f"{port}: {label}") from None
     finally:
-        link.reset_output_buffer()
-        link.close()
+        try:
+            link.reset_output_buffer()
+            link.close()
+        except TTY_ERRORS:  # a port that is gone: the error already on its way out says so
+            pass
 
 
 def check_bootstrap(port: str | None, baud: int) -> str:

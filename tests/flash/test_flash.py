@@ -144,19 +144,24 @@ def test_port_that_cannot_be_opened(port: str, why: str) -> None:
     assert code == 1 and why in out and out.count("\n") == 1
 
 
-def test_ctrl_c_while_programming_says_the_eeprom_is_incomplete() -> None:
-    fake = board("impatient")
+def fail_at_frame(fake: BootBoard, frame: int, error: BaseException) -> None:
+    """The host's ``frame``-th write to ``fake`` raises ``error`` (Ctrl-C, an unplugged adapter)."""
     frames = 0
     real_write = fake.host_write
 
-    def interrupt_after_some_frames(data: bytes, baud: int) -> None:
+    def write(data: bytes, baud: int) -> None:
         nonlocal frames
         frames += 1
-        if frames == 6:
-            raise KeyboardInterrupt
+        if frames == frame:
+            raise error
         real_write(data, baud)
 
-    fake.host_write = interrupt_after_some_frames  # type: ignore[method-assign]
+    fake.host_write = write  # type: ignore[method-assign]
+
+
+def test_ctrl_c_while_programming_says_the_eeprom_is_incomplete() -> None:
+    fake = board("impatient")
+    fail_at_frame(fake, 6, KeyboardInterrupt())
     with pytest.raises(HardwareError, match=rf"interrupted; EEPROM left incomplete \(48 of {SIZE} bytes verified"):
         flash("impatient")
     assert bytes(fake.eeprom[:2]) == TRAP  # the board sits still at reset
@@ -221,3 +226,43 @@ def test_build_only_into_a_folder_that_cannot_be_made_is_one_line(tmp_path: Path
     code, out = cli("--build-only", "--out", str(tmp_path / "blocker" / "fw"))
     assert code == 1 and out.startswith(f"Error: {tmp_path / 'blocker'}") and "Not a directory" in out
     assert out.count("\n") == 1
+
+
+def test_a_final_read_back_that_differs_leaves_the_entry_trapped(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The last pass runs before the real entry goes in: a board that fails it sits still."""
+    from dogbot.flash.bootstrap import Talker
+
+    fake = board("disturbed")
+    real = Talker.with_retries
+
+    def disturbed_read(self, retries, cmd, address, payload):  # type: ignore[no-untyped-def]
+        got = real(self, retries, cmd, address, payload)
+        if cmd == p.CMD_READ and address == p.EEPROM_BASE + 64:  # a block changed by a later write
+            return bytes([got[0] ^ 0x01]) + got[1:]
+        return got
+
+    monkeypatch.setattr(Talker, "with_retries", disturbed_read)
+    with pytest.raises(HardwareError, match=r"final read-back of \$B640 differs from the image"):
+        flash("disturbed")
+    assert bytes(fake.eeprom[:2]) == TRAP
+
+
+def test_a_serial_adapter_unplugged_mid_flash_is_one_line(monkeypatch: pytest.MonkeyPatch) -> None:
+    import serial
+
+    from . import protocol_fakehc11
+
+    fake = board("unplugged")
+    fail_at_frame(fake, 6, serial.SerialException("write failed: [Errno 5] Input/output error"))
+
+    def hung_up(self) -> None:  # what termios.tcflush does on a tty that is gone
+        import termios
+
+        raise termios.error(5, "Input/output error")
+
+    monkeypatch.setattr(protocol_fakehc11.Serial, "reset_output_buffer", hung_up)
+    code, out = cli("--port", "fakehc11://unplugged", "--leg", "LF")
+    assert code == 1 and out.count("\n") == 1, out
+    assert out.startswith("Error: fakehc11://unplugged: LF: the serial link failed (write failed")
+    assert "EEPROM left incomplete" in out
+    assert bytes(fake.eeprom[:2]) == TRAP
