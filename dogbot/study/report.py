@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from dogbot.atomic import write_text
+from dogbot.baseline.state import RESUMABLE
 from dogbot.binomial import wilson_interval
 from dogbot.errors import ConfigError, OutputError
 from dogbot.study.collect import RunRecord, find_run_folders, read_run
@@ -117,8 +118,8 @@ def _resume_command(record: RunRecord) -> str:
     keeps no state on disk, so its run starts again)."""
     if record.method == "gp":
         return f"`dogbot evolve --resume {record.folder}`"
-    if record.method == "ppo":
-        return f"`{record.folder}` (a PPO run cannot resume: remove it and start it again)"
+    if record.method not in RESUMABLE:  # PPO
+        return f"`{record.folder}` (a {record.method.upper()} run cannot resume: remove it and start it again)"
     return f"`dogbot baseline {record.method} --resume {record.folder}`"
 
 
