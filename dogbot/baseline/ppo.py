@@ -2,16 +2,24 @@
 
 An MLP policy over the six touch bits, trained on the default reward (the
 paper's fitness at the episode's end, scaled by REWARD_SCALE so that returns
-are near 1), with gamma close to 1 because the reward comes only at the end.
-A round is one rollout of N_STEPS steps, N_STEPS / N_ENVS in each of N_ENVS
-copies of the environment stepped in turn (SB3's DummyVecEnv, env i seeded
-with seed + i): the policy then runs on a batch of readings, not one at a
-time, which halves a run's time, and the runs stay deterministic. At its
-end the policy's most likely action for each of the 64 readings is the
-table scored as a generation's program. Seeded through SB3 (Python, numpy,
-torch and the environment) with one torch thread, so a seed gives the same
-run. SB3 saves models with cloudpickle, which dogbot never loads from a
-file, so a stopped PPO run cannot resume: it says so, and is started again.
+are near 1), with gamma close to 1 because the reward comes only at the end. A
+rollout is N_STEPS steps, N_STEPS / N_ENVS in each of N_ENVS copies of the
+environment stepped in turn (SB3's DummyVecEnv, env i seeded with seed + i):
+the policy then runs on a batch of readings, not one at a time, which halves a
+run's time, and the runs stay deterministic. A round is the rollouts (each
+followed by SB3's update) until at least N_ENVS training episodes have ended
+for each maze a scoring runs in; at its end the policy's most likely action
+for each of the 64 readings is the table scored as a generation's program. Why
+that length: on a single maze a rollout of 128 steps a copy ends at least one
+episode (of at most 100 steps) in each copy, so a round is one rollout, and 8
+or more of its 11 or more episodes train. The same share holds where a scoring
+costs more: a generalist episode is up to 800 steps and a scoring runs in 2
+mazes, so one rollout ends about 1.4 episodes against the scoring's 6, and
+rounds of one rollout spent about 80 % of the budget scoring; a round there
+holds 16 training episodes. Seeded through SB3 (Python, numpy, torch and the
+environment) with one torch thread, so a seed gives the same run. SB3 saves
+models with cloudpickle, which dogbot never loads from a file, so a stopped
+PPO run cannot resume: it says so, and is started again.
 
 Each copy has a simulator of its own (``MazeEnv`` detaches the experiment it
 is given), and the round's scoring runs on the learner's. The budget is
@@ -29,6 +37,7 @@ import numpy as np
 
 from dogbot.baseline.run import EndRound, score, scoring_episodes, training_env
 from dogbot.baseline.state import BaselineState
+from dogbot.config import ExperimentConfig
 from dogbot.evolve.family import GenerationDraws
 from dogbot.experiment import Experiment
 from dogbot.gp.table import READINGS, Table
@@ -44,6 +53,11 @@ REWARD_SCALE = 1e-5
 
 ALL_READINGS = np.array([sensors_from_index(i) for i in range(READINGS)], dtype=np.int8)
 assert ALL_READINGS.shape == (READINGS, len(SENSORS))
+
+
+def round_episodes(config: ExperimentConfig) -> int:
+    """The training episodes a round holds at least: N_ENVS for each maze a scoring runs in."""
+    return N_ENVS * config.mazes_per_evaluation
 
 
 class PPOLearner:
@@ -63,6 +77,7 @@ class PPOLearner:
         model = PPO("MlpPolicy", env, n_steps=N_STEPS // N_ENVS, batch_size=BATCH_SIZE, gamma=GAMMA, ent_coef=ENT_COEF,
                     seed=self.experiment.config.seed, device="cpu", verbose=0)
         trials = scoring_episodes(self.experiment.config)  # the episodes one scoring runs
+        round_training = round_episodes(self.experiment.config)
         learner = self
 
         class Rounds(BaseCallback):  # type: ignore[misc]
@@ -79,6 +94,8 @@ class PPOLearner:
                 return not self.stop and state.episodes + self.episodes + trials < state.budget
 
             def _on_rollout_end(self) -> None:
+                if self.episodes < round_training:
+                    return  # the round goes on through the next rollout (SB3 updates the policy in between)
                 episodes, self.episodes = self.episodes, 0
                 self.stop = end_round(episodes + trials, [score(learner.rounds, learner.greedy(model), state.round)])
 

@@ -237,3 +237,20 @@ def test_resuming_an_evolution_run_as_a_baseline_points_to_evolve(tmp_path):
     assert result.output == (f"Error: {out / 'checkpoint.json'}: holds an evolution run, not a baseline: "
                              f"dogbot evolve --resume {out}\n")
 
+
+
+@needs_rl
+def test_a_ppo_round_trains_eight_episodes_for_each_maze_it_is_scored_in(tmp_path):
+    """On all three mazes a scoring runs 2 episodes in each; a round of one rollout (8 episodes)
+    would spend over 40 % of the budget scoring, so a round goes on until 24 training episodes
+    have ended."""
+    from dogbot.baseline.ppo import N_ENVS
+
+    advance(prepare("ppo", "all-mazes", episodes=80, seed=3, out=tmp_path / "r", overrides=CUT))
+    state = outcome(tmp_path / "r")
+    scored = len(state["best"]["evaluation"]["trials"])
+    assert scored == 6
+    rows = state["log"] if state["finished"] == "solved" else state["log"][:-1]  # the last may be cut by the budget
+    assert rows and all(row["evaluations"] - scored >= N_ENVS * 3 for row in rows)
+    single = run("ppo", tmp_path / "one", config="maze1")  # one rollout a round, as before
+    assert all(row["evaluations"] - 3 < 2 * N_ENVS for row in outcome(single)["log"])  # maze1: 3 trials
