@@ -311,9 +311,12 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
                    "where its winner was chosen (default 0).")
 @click.option("--body", "body_kind", type=click.Choice(BODIES), default=SIM, show_default=True,
               help="Run the episodes in the pymunk simulator or on the MuJoCo twin (the 'twin' extra).")
+@click.option("--record", is_flag=True,
+              help="With a maze family: store the figures in BEST (a run's best.json) as its held_out block, "
+                   "which dogbot report compares across runs.")
 @domain_errors
 def validate(best, program, config_file, trials, mazes, settings, out, workers, family, test_mazes, skip_mazes,
-             body_kind) -> None:  # type: ignore[no-untyped-def]
+             body_kind, record) -> None:  # type: ignore[no-untyped-def]
     """Re-run a program on fresh noise seeds: its success rate, steps to the goal and ways of failing.
 
     BEST is a best.json, hall_of_fame.json#N (entries counted from 0), a run folder or a shipped
@@ -326,7 +329,7 @@ def validate(best, program, config_file, trials, mazes, settings, out, workers, 
         raise click.UsageError("--program and --config CONFIG go together (a program file carries its own config)")
     validate_command(best, program=program, config_file=config_file, trials=trials, mazes=mazes, settings=settings,
                      out=out, workers=workers, family=family, test_mazes=test_mazes, skip_mazes=skip_mazes,
-                     body_kind=body_kind,
+                     body_kind=body_kind, record=record,
                      echo=click.echo)
 
 

@@ -8,6 +8,8 @@ with: the simulator-to-robot error), ``--out`` draws the fan of its paths.
 ``--program`` validates a hand-written program under ``--config`` instead.
 ``--family CONFIG`` runs it in that maze family's unseen test mazes
 (dogbot.evolve.validate_family); a program evolved on a family gets its own.
+``--record`` stores those figures in the program's best.json as its
+``held_out`` block (dogbot.evolve.held_out), which ``dogbot report`` reads.
 """
 
 from __future__ import annotations
@@ -17,6 +19,7 @@ from typing import Any
 
 from dogbot.config import load_config, parse_settings, with_overrides
 from dogbot.errors import UsageError
+from dogbot.evolve import held_out
 from dogbot.evolve.family import held_out_experiments
 from dogbot.evolve.validate_family import family_config, family_lines, same_as_record
 from dogbot.evolve.validation import Counts, ValidationResult, validate
@@ -45,13 +48,17 @@ def validate_command(
     test_mazes: int | None = None,
     skip_mazes: int = 0,
     body_kind: str = SIM,
+    record: bool = False,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
     """Validate the program in ``spec`` (a program file), or the hand-written ``program``
     (tokens, e.g. ``"IF_NOT SL FORW LEFT"``) under ``config_file`` (a path or a shipped name);
-    in ``mazes``, in the test mazes of ``family``, or in the program's own maze(s)."""
+    in ``mazes``, in the test mazes of ``family``, or in the program's own maze(s).
+    ``record``: store the family figures in the program's best.json (its held-out block)."""
     if family is not None and mazes:
         raise UsageError("--maze and --family both choose the mazes; give one", source="--family")
+    if record and program is not None:
+        raise UsageError("writes into a run's best.json: give BEST, not --program", source="--record")
     if out is not None:
         picture_format(out)  # refused before the episodes run, not after
     if program is None:
@@ -67,7 +74,12 @@ def validate_command(
     if loaded.note:
         echo(loaded.note)
     overrides = parse_settings(settings)
-    if family is not None or (loaded.config.family is not None and not mazes):  # --maze: those mazes instead
+    in_family = family is not None or (loaded.config.family is not None and not mazes)
+    if record:
+        if not in_family:
+            raise UsageError("records a maze family's figures: give --family CONFIG", source="--record")
+        record_file = held_out.check_recordable(loaded.file, "#" in loaded.source)
+    if in_family:  # --maze: those mazes instead
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
         experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes)
@@ -100,6 +112,10 @@ def validate_command(
         verdict = same_as_record(stored, result, settings_.min_rate) if same_run else None
         if verdict:
             echo(verdict)
+        if record:
+            held_out.record(record_file, result.to_json(settings_.min_rate, settings_.min_mazes),
+                            held_out.test_entry(config, n, skip_mazes, overrides, body_kind))
+            echo(f"recorded in {record_file} ({held_out.KEY})")
     else:
         for line in report_lines(result, settings_.min_rate):
             echo(line)

@@ -15,7 +15,7 @@ from dogbot.baseline import state as baseline_state
 from dogbot.baseline.run import nominal_budget
 from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError
-from dogbot.evolve import checkpoint
+from dogbot.evolve import checkpoint, held_out
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.validation import read_json
 
@@ -30,6 +30,7 @@ class RunRecord:
     validation: dict[str, Any] | None = None  # the best program's validation block, if it has one
     method: str = "gp"  # or a baseline's: random, qlearning, ppo (its rounds are the "generations")
     budget: int | None = None  # a baseline's episode budget
+    held_out: dict[str, Any] | None = None  # best.json's held-out block (dogbot validate --record), if any
 
     @property
     def name(self) -> str:
@@ -94,7 +95,7 @@ def read_run(folder: Path) -> RunRecord:
     solved_entry = state.solved if state.finished == "solved" else None
     solved = solved_entry["generation"] if solved_entry and "validation" in solved_entry else None
     validation = state.best.get("validation") if state.best else None
-    return RunRecord(folder, config, state.finished, solved, state.log, validation)
+    return RunRecord(folder, config, state.finished, solved, state.log, validation, held_out=held_out.read(folder))
 
 
 def _read_baseline(folder: Path) -> RunRecord:
@@ -102,7 +103,8 @@ def _read_baseline(folder: Path) -> RunRecord:
     config = RunFolder(folder).stored_config()
     solved = state.solved["generation"] if state.finished == "solved" and state.solved else None
     validation = state.best.get("validation") if state.best else None
-    return RunRecord(folder, config, state.finished, solved, state.log, validation, state.method, state.budget)
+    return RunRecord(folder, config, state.finished, solved, state.log, validation, state.method, state.budget,
+                     held_out.read(folder))
 
 
 def fingerprint(record: RunRecord) -> str:

@@ -22,9 +22,11 @@ from dogbot.study.collect import RunRecord, find_run_folders, read_run
 from dogbot.study.manifest import MANIFEST
 from dogbot.study.table import (
     Group,
+    HeldOutRow,
     Row,
     best_by_generation,
     group_runs,
+    held_out_summary,
     success_curve,
     summarise,
 )
@@ -72,7 +74,12 @@ def build_report(directories: Sequence[str], out: str | Path | None = None,
     written += list(pictures.values())
     csv_file = out.with_suffix(".csv")
     write_text(csv_file, to_csv(rows))
-    write_text(out, to_markdown(groups, rows, directories, written[0], pictures, unreadable, budget))
+    held = [h for h in map(held_out_summary, groups) if h is not None]
+    if held:
+        held_csv = out.parent / f"{out.stem}-held-out.csv"
+        write_text(held_csv, held_out_csv(held))
+        written.append(held_csv)
+    write_text(out, to_markdown(groups, rows, directories, written[0], pictures, unreadable, budget, held))
     return [out, csv_file, *written]
 
 
@@ -84,6 +91,49 @@ def to_csv(rows: Sequence[Row]) -> str:
     for record in records:
         writer.writerow({k: ("" if v is None else f"{v:.6g}" if isinstance(v, float) else v) for k, v in record.items()})
     return buffer.getvalue()
+
+
+def held_out_csv(rows: Sequence[HeldOutRow]) -> str:
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(["config", "search", "runs_tested", "passing", "median_mazes_passed", "min_mazes_passed",
+                     "max_mazes_passed", "mazes", "skip_mazes", "trials_per_maze", "min_rate", "min_mazes",
+                     "untested", "other_tests"])
+    for h in rows:
+        validation = h.test["validation"]
+        writer.writerow([h.config, h.search, h.tested, h.passing, f"{h.median_passed:g}", min(h.passed), max(h.passed),
+                         h.mazes, h.test["skip_mazes"], h.test["trials_per_maze"], validation["min_rate"],
+                         validation["min_mazes"], h.untested, h.other_tests])
+    return buffer.getvalue()
+
+
+def held_out_lines(rows: Sequence[HeldOutRow]) -> list[str]:
+    """The held-out table: each group's programs in family mazes they have not met."""
+    lines = ["## Mazes not met (held-out blocks)", "",
+             "| config | search | runs with a block | programs passing (95 % CI) | mazes passed: median (range) | the test |",
+             "|---|---|---|---|---|---|"]
+    notes = []
+    for h in rows:
+        low, high = wilson_interval(h.passing, h.tested)
+        validation, test = h.test["validation"], h.test
+        how = (f"{h.mazes} test mazes after the first {test['skip_mazes']}, {test['trials_per_maze']} episodes in "
+               f"each; a maze passes at {validation['min_rate']:.0%}, a program in {validation['min_mazes']:.0%} "
+               "of the mazes")
+        if test["body"] != "sim":
+            how += f", on the {test['body']}"
+        changes = {k: v for k, v in test["settings"].items() if not k.startswith("evolution.validation.")}  # shown above
+        if changes:
+            how += ", with " + ", ".join(f"{k}={v}" for k, v in changes.items())
+        lines.append(f"| {h.config} | {h.search} | {h.tested} of {h.tested + h.untested + h.other_tests} | "
+                     f"{h.passing} ({low:.0%}–{high:.0%}) | {h.median_passed:g} ({min(h.passed)}–{max(h.passed)}) | {how} |")
+        if h.untested or h.other_tests:
+            notes.append(f"{h.config}: {count(h.untested, 'run')} without a block"
+                         + (f", {count(h.other_tests, 'block')} made another way, left out" if h.other_tests else ""))
+    lines += ["", "A held-out block is written by `dogbot validate BEST --family CONFIG --skip-mazes N --record`: the "
+              "program's figures in test mazes after the N where a run's winner was chosen. Blocks are compared only "
+              "when they were made the same way (the group's most common way)."
+              + (" " + "; ".join(notes) + "." if notes else ""), ""]
+    return lines
 
 
 def table_cells(row: Row, budget: int | None = None) -> list[str]:
@@ -137,7 +187,8 @@ def _number(value: float | None) -> str:
 
 
 def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Sequence[str], success_png: Path,
-                pictures: dict[str, Path], unreadable: Sequence[str] = (), budget: int | None = None) -> str:
+                pictures: dict[str, Path], unreadable: Sequence[str] = (), budget: int | None = None,
+                held: Sequence[HeldOutRow] = ()) -> str:
     folders = count(sum(r.runs + r.unfinished for r in rows), "run folder")
     lines = ["# dogbot report", "", f"{folders} under {', '.join(map(str, directories))}.", ""]
     if unreadable:
@@ -168,6 +219,8 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "of runs solved within e episodes: the same for every method. Episode budget: what a run could "
               "spend (evolution: (population + generations·offspring)·trials·mazes per trial, without its stop, "
               "cache or goal trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many." if budget else "."), ""]
+    if held:
+        lines += held_out_lines(held)
     for group, row in zip(groups, rows):
         settings = (f"population {row.population}, offspring {row.offspring}, {row.generations} generations"
                     if group.first.method == "gp" else f"{group.first.method}, {row.budget:,} episodes")

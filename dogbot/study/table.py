@@ -199,3 +199,44 @@ def best_by_generation(group: Group) -> list[list[float]]:
         for i, column in enumerate(columns):
             column.append(values[min(i, len(values) - 1)])
     return columns
+
+
+@dataclass(frozen=True)
+class HeldOutRow:
+    """A group's held-out blocks (``dogbot validate --record``), those made like its most common one."""
+
+    config: str
+    search: str
+    tested: int  # runs whose block was made that way
+    passing: int  # of those, programs whose block passes (its min_rate in min_mazes of the mazes)
+    passed: tuple[int, ...]  # held-out mazes passed, per tested run
+    mazes: int
+    test: dict[str, Any]  # how the blocks were made (dogbot.evolve.held_out.test_entry)
+    untested: int  # finished runs without a block
+    other_tests: int  # runs whose block was made another way, left out
+
+    @property
+    def median_passed(self) -> float:
+        return statistics.median(self.passed)
+
+
+def held_out_summary(group: Group) -> HeldOutRow | None:
+    """The group's held-out row, or None when none of its runs has a block."""
+    blocks = [r.held_out for r in group.runs if r.held_out is not None]
+    if not blocks:
+        return None
+    tests = [json.dumps(b["test"], sort_keys=True) for b in blocks]
+    common = max(tests, key=lambda t: (tests.count(t), -tests.index(t)))  # the most common; the first of equals
+    same = [b for b, t in zip(blocks, tests) if t == common]
+    first = group.first
+    return HeldOutRow(
+        config=group.label,
+        search=search_name(first.method, first.config.selection.method),
+        tested=len(same),
+        passing=sum(1 for b in same if b.get("passed")),
+        passed=tuple(b["family"]["passed"] for b in same),
+        mazes=same[0]["family"]["mazes"],
+        test=same[0]["test"],
+        untested=len(group.runs) - len(blocks),
+        other_tests=len(blocks) - len(same),
+    )

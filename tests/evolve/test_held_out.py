@@ -1,0 +1,75 @@
+"""validate --record: a program's figures in family mazes it has not met, kept in its best.json
+and compared by dogbot report, only between blocks made the same way."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+from click.testing import CliRunner
+
+from dogbot.cli import main
+from dogbot.evolve.validate_command import validate_command
+
+from ..support.runs import run
+from .test_family import family_config
+
+
+def record(best, *extra):
+    return CliRunner().invoke(main, ["validate", str(best), "--mazes", "2", "--skip-mazes", "3", "--record", *extra])
+
+
+def test_record_stores_the_held_out_figures_and_report_compares_like_blocks(tmp_path):
+    path = family_config(tmp_path)
+    runs = tmp_path / "runs"
+    run(path, runs / "a", workers=1)
+    shutil.copytree(runs / "a", runs / "b")  # a second run of the group (the report does not mind the seed)
+    best = runs / "a" / "best.json"
+    before = json.loads(best.read_text())
+
+    result = record(best, "--trials", "2")
+    assert result.exit_code == 0, result.output
+    assert result.output.splitlines()[-1] == f"recorded in {best} (held_out)"
+    after = json.loads(best.read_text())
+    block = after.pop("held_out")
+    assert after == before  # the rest of the record is left as it was
+    expected = validate_command(str(best), test_mazes=2, skip_mazes=3, trials=2, echo=lambda _: None)
+    assert [m["name"] for m in block["mazes"]] == [m.name for m in expected.mazes]
+    assert block["family"]["passed"] == expected.passed_mazes(block["min_rate"])
+    assert block["test"]["skip_mazes"] == 3 and block["test"]["trials_per_maze"] == 2
+    written = best.read_bytes()
+    assert record(best, "--trials", "2").exit_code == 0 and best.read_bytes() == written  # the same figures again
+
+    assert record(runs / "b" / "best.json", "--trials", "1").exit_code == 0  # made another way
+    report = CliRunner().invoke(main, ["report", str(runs), "--out", str(tmp_path / "report.md")])
+    assert report.exit_code == 0, report.output
+    text = (tmp_path / "report.md").read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| family | GP | 1 of 2 |"))
+    passed = block["family"]["passed"]
+    assert f"| {passed} ({passed}–{passed}) | 2 test mazes after the first 3, 2 episodes in each;" in row
+    assert "1 block made another way, left out" in text
+    held_csv = (tmp_path / "report-held-out.csv").read_text().splitlines()
+    assert held_csv[1].startswith(f"family,GP,1,{int(block['passed'])},{passed},")
+
+    broken = json.loads((runs / "b" / "best.json").read_text())
+    broken["held_out"] = 5
+    (runs / "b" / "best.json").write_text(json.dumps(broken))
+    report = CliRunner().invoke(main, ["report", str(runs), "--out", str(tmp_path / "report.md")])
+    assert f"skipped an unreadable run: {runs / 'b' / 'best.json'}: held_out: not a held-out block" in report.output
+
+
+def test_record_refuses_what_it_cannot_write_before_running_an_episode(tmp_path, small_config):
+    run(small_config, tmp_path / "maze1", workers=1)
+    family = str(family_config(tmp_path))
+    cases = {
+        (str(tmp_path / "maze1" / "hall_of_fame.json#0"), "--family", family):
+            "Error: --record: writes into a run's best.json, not hall_of_fame.json#N",
+        ("maze1-wall-follower", "--family", family):
+            "Error: --record: writes into a run's best.json, not maze1-wall-follower.json",
+        (str(tmp_path / "maze1" / "best.json"),): "Error: --record: records a maze family's figures: give --family CONFIG",
+    }
+    for args, message in cases.items():
+        result = CliRunner().invoke(main, ["validate", *args, "--record"])
+        assert (result.exit_code, result.output.strip()) == (2, message)
+    written = CliRunner().invoke(main, ["validate", "--program", "FORW", "--config", "maze1", "--record"])
+    assert written.exit_code == 2 and "give BEST, not --program" in written.output
