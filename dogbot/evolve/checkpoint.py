@@ -10,7 +10,7 @@ from __future__ import annotations
 import random
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import pydantic
 
@@ -95,6 +95,16 @@ class _Remembered(_Record):
     key: list[str] = pydantic.Field(min_length=2)
 
 
+class _Validation(pydantic.BaseModel):
+    """A validation block: the figures the summary and the report read (the rest as written)."""
+
+    model_config = pydantic.ConfigDict(extra="allow", strict=True)
+    trials: int = pydantic.Field(ge=1)
+    successes: int = pydantic.Field(ge=0)
+    rate: float = pydantic.Field(ge=0, le=1)
+    interval: Annotated[tuple[float, float], pydantic.Strict(False)]  # a JSON list
+
+
 class _Entry(Schema):
     program: list[str] = pydantic.Field(min_length=1)
     text: str
@@ -104,8 +114,24 @@ class _Entry(Schema):
     key: list[str] | None = None  # hall-of-fame entries: the behaviour key, its kind first
     mazes: list[int] | None = None  # a maze family: the seeds of the mazes its trials ran in
     confirmation: _Confirmation | None = None
-    validation: dict[str, Any] | None = None
+    validation: _Validation | None = None
     record: _Record | None = None  # evolution.memory: the pooled record it was ranked on
+
+
+class _FameEntry(_Entry):
+    key: list[str] = pydantic.Field(min_length=2)  # the hall of fame is kept by behaviour
+
+
+class _Novelty(Schema):
+    threshold: float = pydantic.Field(gt=0, allow_inf_nan=False)
+    points: list[list[float]]
+
+    @pydantic.field_validator("points")
+    @classmethod
+    def _one_length(cls, value: list[list[float]]) -> list[list[float]]:
+        if len({len(point) for point in value}) > 1:
+            raise ValueError("the archive's points differ in length")
+        return value
 
 
 class _CheckpointSchema(Schema):
@@ -114,12 +140,12 @@ class _CheckpointSchema(Schema):
     # random.Random.getstate(): version 3, 624 words of state plus the index, no gauss.
     rng_state: list[Any]
     log: list[LogRow]
-    hall_of_fame: list[_Entry]
+    hall_of_fame: list[_FameEntry]
     best: _Entry | None
     solved: _Entry | None
     finished: Literal["", "solved", "generations"]
     elapsed: float = pydantic.Field(ge=0)
-    novelty: dict[str, Any] | None = None
+    novelty: _Novelty | None = None
     validated: list[_Verdict] = []
     memory: list[_Remembered] = []
 
@@ -132,6 +158,7 @@ class _CheckpointSchema(Schema):
             and isinstance(value[1], list)
             and len(value[1]) == 625
             and all(type(word) is int and 0 <= word < 2**32 for word in value[1])
+            and value[1][-1] <= 624  # the last word is the position in the 624 words of state
             and (value[2] is None or isinstance(value[2], float))
         )
         if not ok:

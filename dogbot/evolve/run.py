@@ -24,6 +24,8 @@ from dogbot.evolve.validation import Progress
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
+from dogbot.gp.primitives import make_pset
+from dogbot.gp.tokens import from_tokens
 from dogbot.programfile import split_spec
 from dogbot.resources import installed, resolve_config, shipped
 from dogbot.validation import config_error_from
@@ -143,6 +145,7 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
     checkpoint but before all outputs were written (``advance`` rebuilds them)."""
     config = load_config(folder.config_file)
     source = str(folder.config_file)
+    limit = config.evolution.generations  # the stored one
     if generations is not None:
         try:  # validated like a config value: the same bounds apply
             evolution = EvolutionConfig.model_validate({**config.evolution.model_dump(), "generations": generations})
@@ -152,10 +155,15 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
     experiment = run_experiment(config, source)
     if folder.checkpoint.exists():
         state = folder.load_state()  # validated: one-line errors for a damaged file
+        _check_contents(state, config, folder.checkpoint)
         if generations is not None and state.finished == "generations" and state.generation < generations:
             raise ConfigError(
                 f"this run ended at its generation limit; it cannot be extended to {generations}", source=folder.path
             )
+        if generations is not None and state.finished and generations != limit:
+            # Its stored limit is the budget the report judges it by: a finished run keeps it.
+            raise UsageError(f"this run is finished ({state.finished}) with a limit of {limit} generations; "
+                             f"a limit of {generations} would misstate its budget", source="--generations")
         if generations is not None and not state.finished and generations < state.generation:
             # Generation state.generation is bred already; a lower limit would still evaluate it.
             raise UsageError(f"this run has evaluated generations 0-{state.generation - 1} and bred generation "
@@ -165,6 +173,26 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
     if generations is not None:
         folder.write_config(config)  # stored, so that a later resume without the option keeps the new limit
     return RunHandle(folder, config, experiment, state)
+
+
+def _check_contents(state: RunState, config: ExperimentConfig, source: Path) -> None:
+    """What the checkpoint's schema cannot know: every program parses for the run's typing,
+    and the novelty archive's points have the run's behaviour length (x, y per maze), so a
+    damaged file is one line now, not a traceback a generation later."""
+    if state.finished == "solved" and state.solved is None:
+        raise ConfigError("the run is finished as solved but holds no solved entry", source=source, key="solved")
+    pset = make_pset(config.gp.typing)
+    programs = [(f"population[{i}]", tokens) for i, tokens in enumerate(state.population)]
+    programs += [(f"{name}.program", entry["program"]) for name, entry in (("best", state.best), ("solved", state.solved))
+                 if entry is not None]
+    programs += [(f"hall_of_fame[{i}].program", entry["program"]) for i, entry in enumerate(state.hall_of_fame)]
+    for key, tokens in programs:
+        from_tokens(tokens, pset, config.gp.max_depth, source, key=key)
+    length = 2 * config.mazes_per_evaluation
+    for i, point in enumerate((state.novelty or {}).get("points", [])):
+        if len(point) != length:
+            raise ConfigError(f"{len(point)} numbers, but this run's behaviours have {length} (x, y per maze)",
+                              source=source, key=f"novelty.points[{i}]")
 
 
 def advance(
@@ -203,8 +231,8 @@ def finish(handle: RunHandle) -> None:
     state, experiment = handle.state, handle.experiment
     fitness_plot(state.log, handle.folder.path / "fitness.png", title=f"{handle.config.name} (seed {handle.config.seed})")
     if state.best is not None:
-        evolution = Evolution(experiment, LocalPool(experiment, 1))
-        tree = evolution.tree(state.best["program"])
+        evolution = Evolution(experiment, LocalPool(experiment, 1), source=str(handle.folder.checkpoint))
+        tree = evolution.tree(state.best["program"], key="best.program")
         seed = state.best["evaluation"]["trials"][0]["seed"]
         if handle.config.family is not None:
             experiment = entry_experiment(handle.config, state.best)

@@ -23,7 +23,7 @@ from dogbot.validation import Schema
 class Trial(Schema):
     """One episode of a program: its noise seed, fitness, the paper's terms and the final pose."""
 
-    seed: int
+    seed: int = Field(ge=0)  # episode_seed's: never negative
     fitness: float
     terms: dict[str, bool | int | float]
     final: Annotated[tuple[float, float, float], Strict(False)]  # x, y, heading (a JSON list in files)

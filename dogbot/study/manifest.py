@@ -43,7 +43,10 @@ def read_manifest(directory: Path) -> Manifest | None:
     configs, seeds, overrides = data.get("configs"), data.get("seeds"), data.get("overrides")
     if not (isinstance(configs, dict) and isinstance(seeds, list) and isinstance(overrides, dict)):
         raise ConfigError("malformed manifest: needs configs, seeds and overrides", source=path)
-    return Manifest(dict(configs), [int(s) for s in seeds], dict(overrides))
+    for i, seed in enumerate(seeds):
+        if type(seed) is not int or seed < 0:
+            raise ConfigError(f"expected a whole number >= 0, got {seed!r}", source=path, key=f"seeds[{i}]")
+    return Manifest(dict(configs), list(seeds), dict(overrides))
 
 
 def merge_manifest(directory: Path, wanted: Manifest) -> Manifest:

@@ -99,10 +99,20 @@ def _check_same_config(spec: RunSpec, folder: RunFolder) -> None:
     shas = [hashlib.sha256(Path(m).read_bytes()).hexdigest() for m in expected.maze_files()]
     if stored.maze_hashes() != shas:
         raise ConfigError(f"the run was made with another maze than {expected.maze}", source=folder.config_file, key="maze")
-    key = _first_difference(expected.to_dict(), stored.to_dict(), skip={"maze", "maze_sha256"})
+    # Maze files are compared by their hashes above; a maze family has none, so its settings
+    # are compared here (not the draw a stored config carries).
+    skip = {"maze", "maze_sha256"} if expected.family is None else {"maze_sha256"}
+    key = _first_difference(_without_draw(expected.to_dict()), _without_draw(stored.to_dict()), skip=skip)
     if key is not None:
         raise ConfigError(f"differs from {spec.config_file} with this sweep's settings; the config changed "
                           "since the run began (use another --out)", source=folder.config_file, key=key)
+
+
+def _without_draw(config: dict[str, Any]) -> dict[str, Any]:
+    maze = config.get("maze")
+    if isinstance(maze, dict):
+        return {**config, "maze": {k: v for k, v in maze.items() if k != "drawn"}}
+    return config
 
 
 def _first_difference(a: Any, b: Any, skip: set[str], prefix: str = "") -> str | None:

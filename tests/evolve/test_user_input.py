@@ -71,17 +71,25 @@ def test_generations_beyond_the_limit_are_a_usage_error(small_config: Path, tmp_
     assert result.exit_code == 2 and "1000000000 is not in the range 0<=x<=100000" in result.output
 
 
+def _finished_run(small_config: Path, folder: Path) -> dict:
+    """A run of generation 0 alone in ``folder``; its checkpoint, to edit."""
+    assert _evolve(str(small_config), "--out", str(folder), "--generations", "0", "--workers", "1", "-q", *QUICK).exit_code == 0
+    return json.loads((folder / "checkpoint.json").read_text())
+
+
 def test_a_lower_generation_limit_on_resume_is_refused(small_config: Path, tmp_path: Path) -> None:
     folder = tmp_path / "run"
-    assert _evolve(str(small_config), "--out", str(folder), "--generations", "0", "--workers", "1", "-q").exit_code == 0
-    state = json.loads((folder / "checkpoint.json").read_text())
+    state = _finished_run(small_config, folder)
     state.update(finished="", generation=3)  # as if stopped after evaluating 0-2 with a limit of 4
     (folder / "checkpoint.json").write_text(json.dumps(state))
+    _refused_keeping_the_config(folder, "2", "Error: --generations: this run has evaluated generations 0-2 and bred "
+                                             "generation 3; give 3 or more")
+
+
+def _refused_keeping_the_config(folder: Path, generations: str, line: str) -> None:
     before = (folder / "config.yaml").read_bytes()
-    result = _evolve("--resume", str(folder), "--generations", "2", "-q")
-    assert result.exit_code == 2
-    assert result.output == ("Error: --generations: this run has evaluated generations 0-2 and bred generation 3; "
-                             "give 3 or more\n")
+    result = _evolve("--resume", str(folder), "--generations", generations, "-q")
+    assert (result.exit_code, result.output) == (2, line + "\n")
     assert (folder / "config.yaml").read_bytes() == before
 
 
@@ -225,3 +233,50 @@ def test_a_config_given_as_a_maze_says_so() -> None:
     result = CliRunner().invoke(main, ["maze", "show", str(config)])
     assert result.exit_code == 1
     assert result.output == f"Error: {config}: a config, not a maze file (its maze: names the maze)\n"
+
+
+def test_a_finished_run_keeps_its_generation_limit(small_config: Path, tmp_path: Path) -> None:
+    """The stored limit is the budget the report judges a run by: a resume must not rewrite it."""
+    folder = tmp_path / "run"
+    state = _finished_run(small_config, folder)
+    before = (folder / "config.yaml").read_bytes()
+    result = _evolve("--resume", str(folder), "--generations", "0", "-q")  # its own limit: nothing to do
+    assert result.exit_code == 0, result.output
+    state.update(finished="solved")
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    broken = _evolve("--resume", str(folder), "-q")
+    assert broken.output == (f"Error: {folder / 'checkpoint.json'}: solved: the run is finished as solved but holds "
+                             "no solved entry\n")
+    state.update(solved=state["best"])
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    config = yaml.safe_load(before)
+    config["evolution"]["generations"] = 5
+    (folder / "config.yaml").write_text(yaml.safe_dump(config))
+    _refused_keeping_the_config(folder, "2", "Error: --generations: this run is finished (solved) with a limit of 5 "
+                                             "generations; a limit of 2 would misstate its budget")
+
+
+@pytest.mark.parametrize("edit, line", [
+    (lambda d: d.update(novelty={"threshold": 1.0}), "novelty.points: missing"),
+    (lambda d: d.update(novelty={"threshold": -1.0, "points": []}), "novelty.threshold: must be greater than 0"),
+    (lambda d: d.update(novelty={"threshold": 1.0, "points": [[1.0]]}),
+     "novelty.points[0]: 1 numbers, but this run's behaviours have 2 (x, y per maze)"),
+    (lambda d: d["rng_state"][1].__setitem__(-1, 700), "rng_state: not a random.Random state"),
+    (lambda d: d["hall_of_fame"][0].pop("key"), "hall_of_fame[0].key: missing"),
+    (lambda d: d["best"].update(validation={}), "best.validation.trials: missing"),
+    (lambda d: d["best"]["evaluation"]["trials"][0].update(seed=-1), "best.evaluation.trials[0].seed: must be greater than or equal to 0"),
+    (lambda d: d["best"].update(program=["FOO"]), "best.program[0]: unknown token 'FOO'"),
+    (lambda d: d["hall_of_fame"][0].update(program=["FOO"]), "hall_of_fame[0].program[0]: unknown token 'FOO'"),
+    (lambda d: d["population"].__setitem__(1, ["FOO"]), "population[1][0]: unknown token 'FOO'"),
+])
+def test_a_damaged_checkpoint_is_one_line_naming_the_file_and_key_before_anything_runs(
+        small_config: Path, tmp_path: Path, edit, line: str) -> None:
+    folder = tmp_path / "run"
+    state = _finished_run(small_config, folder)
+    state.update(finished="", generation=1)  # stopped, to be resumed
+    edit(state)
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    result = _evolve("--resume", str(folder), "--workers", "1", "-q")
+    assert result.exit_code == 1
+    assert result.output.startswith(f"Error: {folder / 'checkpoint.json'}: {line}"), result.output
+    assert len(result.output.splitlines()) == 1

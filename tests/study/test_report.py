@@ -21,8 +21,11 @@ from dogbot.study.table import best_by_generation, group_runs, success_curve, su
 
 
 def validation_block(successes: int, trials: int = 100, min_rate: float = 0.9) -> dict:
-    """The shape of a record's validation block, as far as the report reads it."""
-    return {"trials": trials, "successes": successes, "rate": successes / trials, "min_rate": min_rate,
+    """The shape of a record's validation block, as far as the report and the checkpoint's schema read it."""
+    from dogbot.binomial import wilson_interval
+
+    return {"trials": trials, "successes": successes, "rate": successes / trials,
+            "interval": list(wilson_interval(successes, trials)), "min_rate": min_rate,
             "passed": successes / trials >= min_rate}
 
 

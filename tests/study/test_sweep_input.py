@@ -96,3 +96,30 @@ def test_counts_agree_with_their_nouns() -> None:
 
     assert SweepResult(runs=1, solved=1, computed=1).summary(Path("s")).startswith("1 run: 1 solved, 0 not solved")
     assert SweepResult(runs=3).summary(Path("s")).startswith("3 runs: ")
+
+
+def test_a_changed_maze_family_or_a_damaged_manifest_is_one_line_on_the_next_call(tmp_path: Path) -> None:
+    """A family has no maze files to hash: its settings are compared as the config's other keys."""
+    import json
+
+    import yaml
+
+    from ..evolve.test_family import family_config
+
+    path = family_config(tmp_path)
+    out = tmp_path / "s"
+    args = ["sweep", str(path), "--seeds", "0", "--out", str(out), "--workers", "1", "--generations", "0", "-q"]
+    first = CliRunner().invoke(main, args)
+    assert first.exit_code == 0, first.output
+    assert CliRunner().invoke(main, args).exit_code == 0  # unchanged: nothing to do
+    data = yaml.safe_load(path.read_text())
+    data["maze"]["cols"] = [4, 5]
+    path.write_text(yaml.safe_dump(data))
+    changed = CliRunner().invoke(main, args)
+    assert changed.exit_code == 1
+    assert changed.output.startswith(f"Error: {out / 'family' / 'seed-0' / 'config.yaml'}: maze.cols: differs from {path}")
+    manifest = json.loads((out / "sweep.json").read_text())
+    manifest["seeds"] = ["a"]
+    (out / "sweep.json").write_text(json.dumps(manifest))
+    damaged = CliRunner().invoke(main, args)
+    assert damaged.output == f"Error: {out / 'sweep.json'}: seeds[0]: expected a whole number >= 0, got 'a'\n"
