@@ -16,7 +16,7 @@ import click
 from dogbot import __version__
 from dogbot.errors import DogbotError
 from dogbot.hardware.protocol import BOOT_BAUDS, LEGS
-from dogbot.limits import MAX_GENERATIONS
+from dogbot.limits import MAX_EPISODES, MAX_GENERATIONS, MAX_MAZES, MAX_STEPS, MAX_TRIALS, MAX_WORKERS
 from dogbot.vocabulary import ACTIONS, BODIES, SIM
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -103,7 +103,7 @@ def maze_generate(seed, cols, rows, cell, fillet, goal_radius, count, out) -> No
 @click.option("--out", type=click.Path(file_okay=False), help="Run folder (default: runs/<name>-<seed>-<timestamp>/).")
 @click.option("--seed", type=click.IntRange(min=0), help="Override the config's seed.")
 @click.option("--generations", type=click.IntRange(min=0, max=MAX_GENERATIONS), help="Override evolution.generations.")
-@click.option("--workers", type=click.IntRange(min=1), help="Evaluation processes (default: all cores).")
+@click.option("--workers", type=click.IntRange(min=1, max=MAX_WORKERS), help="Evaluation processes (default: all cores).")
 @click.option("--resume", type=click.Path(file_okay=False, exists=True), help="Continue the stopped run in this folder.")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Override a config value, e.g. gp.offspring=1000.")
 @click.option("--scheduler", metavar="ADDRESS", help="Evaluate on this Dask scheduler, e.g. tcp://host:8786.")
@@ -154,7 +154,7 @@ def _seeds(ctx: click.Context, param: click.Parameter, value: str) -> list[int]:
 @click.argument("config_files", metavar="CONFIG...", nargs=-1, required=True, type=click.Path(dir_okay=False))
 @click.option("--seeds", required=True, callback=_seeds, help="Seeds: 0-19, 0,3,7 or 5.")
 @click.option("--out", type=click.Path(file_okay=False), help="Sweep folder (default: runs/sweep-<configs>/).")
-@click.option("--workers", type=click.IntRange(min=1), help="Runs at a time, each in its own process (default: all cores).")
+@click.option("--workers", type=click.IntRange(min=1, max=MAX_WORKERS), help="Runs at a time, each in its own process (default: all cores).")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Override a config value in every run.")
 @click.option("--generations", type=click.IntRange(min=0, max=MAX_GENERATIONS),
               help="Override evolution.generations in every run.")
@@ -172,7 +172,7 @@ def sweep(config_files, seeds, out, workers, settings, generations, scheduler, q
 @main.command()
 @click.argument("method", type=click.Choice(["random", "qlearning", "ppo"]))
 @click.argument("config_file", required=False, type=click.Path(dir_okay=False), metavar="[CONFIG_FILE|NAME]")
-@click.option("--episodes", type=click.IntRange(min=1),
+@click.option("--episodes", type=click.IntRange(min=1, max=MAX_EPISODES),
               help="Episode budget (default: what the config's evolution could spend, (population + generations x offspring) x trials x mazes per trial).")
 @click.option("--seed", type=click.IntRange(min=0), help="Override the config's seed.")
 @click.option("--out", type=click.Path(file_okay=False), help="Run folder (default: runs/<name>-<method>-<seed>-<timestamp>/).")
@@ -276,7 +276,7 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
 @click.option("--maze", type=click.Path(dir_okay=False), metavar="FILE|NAME",
               help="Replay in this maze, a file or a shipped maze's name (default: the program's own, beside BEST).")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture of the path: .png, .svg, .pdf, .jpg, or .gif for an animation.")
-@click.option("--steps", type=click.IntRange(min=1), help="Override the episode's step limit.")
+@click.option("--steps", type=click.IntRange(min=1, max=MAX_STEPS), help="Override the episode's step limit.")
 @click.option("--show", is_flag=True, help="Animate the episode in a window (needs a display).")
 @click.option("--sim-speed", type=click.FloatRange(min=0), default=1.0, show_default=True,
               help="With --port sim: times faster than real time (0: no waiting).")
@@ -296,17 +296,17 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
 @click.argument("best", metavar="[BEST|FILE#N]", required=False)
 @click.option("--program", metavar="TOKENS", help='A hand-written program instead of BEST, e.g. "IF_OR SR TS1 LEFT FORW".')
 @click.option("--config", "config_file", metavar="CONFIG", help="With --program: the config (a file or a shipped name, e.g. maze1).")
-@click.option("--trials", type=click.IntRange(min=1), help="Episodes per maze (default: the run's evolution.validation.trials, 100).")
+@click.option("--trials", type=click.IntRange(min=1, max=MAX_TRIALS), help="Episodes per maze (default: the run's evolution.validation.trials, 100).")
 @click.option("--maze", "mazes", multiple=True, type=click.Path(dir_okay=False), metavar="FILE|NAME",
               help="Validate in this maze, a file or a shipped maze's name (repeatable; default: the program's own).")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. robot.gait.FORW.turn=-0.16.")
 @click.option("--out", "-o", type=click.Path(dir_okay=False),
               help="Draw the fan of all episodes' paths to this picture: .png, .svg, .pdf or .jpg.")
-@click.option("--workers", type=click.IntRange(min=1), help="Episode processes (default 1; the numbers do not change).")
+@click.option("--workers", type=click.IntRange(min=1, max=MAX_WORKERS), help="Episode processes (default 1; the numbers do not change).")
 @click.option("--family", metavar="CONFIG", help="Validate in this maze family's unseen test mazes (a config file or shipped name).")
-@click.option("--mazes", "test_mazes", type=click.IntRange(min=1),
+@click.option("--mazes", "test_mazes", type=click.IntRange(min=1, max=MAX_MAZES),
               help="With a maze family: how many test mazes (default: its evolution.validation.mazes).")
-@click.option("--skip-mazes", type=click.IntRange(min=0), default=0,
+@click.option("--skip-mazes", type=click.IntRange(min=0, max=MAX_MAZES * 100), default=0,
               help="With a maze family: leave out its first N test mazes, e.g. the run's evolution.validation.mazes, "
                    "where its winner was chosen (default 0).")
 @click.option("--body", "body_kind", type=click.Choice(BODIES), default=SIM, show_default=True,
@@ -340,7 +340,7 @@ def validate(best, program, config_file, trials, mazes, settings, out, workers, 
 @click.option("--port", help="First run cycles on the robot (/dev/parportN or sim) and record the poses you measure.")
 @click.option("--behaviour", "behaviours", multiple=True, type=click.Choice(ACTIONS),
               help="With --port: behaviours to run (default: all four).")
-@click.option("--cycles", type=click.IntRange(min=2), default=10, show_default=True, help="With --port: cycles per behaviour.")
+@click.option("--cycles", type=click.IntRange(min=2, max=MAX_STEPS), default=10, show_default=True, help="With --port: cycles per behaviour.")
 @domain_errors
 def calibrate(observations, out, radians, port, behaviours, cycles) -> None:  # type: ignore[no-untyped-def]
     """Fit each behaviour's step and turn from measured start/end poses."""
@@ -365,8 +365,8 @@ def twin() -> None:
 
 @twin.command("gaits")
 @click.argument("config_file", metavar="[CONFIG]", required=False, type=click.Path(dir_okay=False))
-@click.option("--cycles", type=click.IntRange(min=2), default=100, show_default=True, help="Measured cycles per behaviour and seed.")
-@click.option("--seeds", type=click.IntRange(min=1), default=5, show_default=True, help="Noise seeds (servo offsets, foot friction).")
+@click.option("--cycles", type=click.IntRange(min=2, max=MAX_STEPS), default=100, show_default=True, help="Measured cycles per behaviour and seed.")
+@click.option("--seeds", type=click.IntRange(min=1, max=MAX_TRIALS), default=5, show_default=True, help="Noise seeds (servo offsets, foot friction).")
 @click.option("--behaviour", "behaviours", multiple=True, type=click.Choice(ACTIONS), help="Behaviours to measure (default: all four).")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. twin.servo.deg_per_unit=0.72.")
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Write the robot.gait block here.")
@@ -383,7 +383,7 @@ def twin_gaits(config_file, cycles, seeds, behaviours, settings, out, json_out) 
 @twin.command("show")
 @click.argument("config_file", metavar="[CONFIG]", required=False, type=click.Path(dir_okay=False))
 @click.option("--behaviour", type=click.Choice(ACTIONS), default="FORW", show_default=True)
-@click.option("--cycles", type=click.IntRange(min=1), default=4, show_default=True)
+@click.option("--cycles", type=click.IntRange(min=1, max=MAX_STEPS), default=4, show_default=True)
 @click.option("--out", "-o", type=click.Path(dir_okay=False), required=True, help="The picture: path and feet from above, leg angles over a cycle.")
 @click.option("--gif", type=click.Path(dir_okay=False), help="Also film the robot walking (MuJoCo's offscreen renderer).")
 @click.option("--set", "settings", multiple=True, metavar="KEY=VALUE", help="Change the config, e.g. twin.friction=0.5.")

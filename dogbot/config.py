@@ -21,6 +21,7 @@ from dogbot.errors import ConfigError, UsageError
 from dogbot.gp.variation import check_probabilities
 from dogbot.limits import (
     MAX_GENERATIONS,
+    MAX_MAZES,
     MAX_POPULATION,
     MAX_STEPS,
     MAX_TRIALS,
@@ -29,7 +30,7 @@ from dogbot.limits import (
 from dogbot.maze.family import MazeFamily
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel, Motion
 from dogbot.twin.settings import TwinSettings
-from dogbot.validation import Schema, config_error_from, read_yaml
+from dogbot.validation import Schema, config_error_from, describe, read_yaml
 
 
 class MotionConfig(Schema):
@@ -154,7 +155,7 @@ class ValidationConfig(Schema):
     min_rate: float = Field(0.9, ge=0, le=1)
     # A maze family only: validation runs in the first ``mazes`` test mazes the family
     # keeps, and passes when the program passes (min_rate) in at least ``min_mazes`` of them.
-    mazes: int = Field(20, ge=1, le=10_000)
+    mazes: int = Field(20, ge=1, le=MAX_MAZES)
     min_mazes: float = Field(0.9, ge=0, le=1)
 
 
@@ -365,6 +366,9 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
     is an error even when it would not matter."""
     path = Path(path)
     data, _ = read_yaml(path)
+    if isinstance(data, dict) and "maze" not in data and ({"start", "grid"} & data.keys()):
+        raise ConfigError("a maze, not a config: a config names it under maze: (or give a shipped config such as "
+                          "maze1)", source=path)
     config = _parse_with(data, path, overrides or {})
     if flags:
         config = _parse_with(data, path, {**(overrides or {}), **flags})
@@ -408,11 +412,16 @@ def _blame_overrides(error: ConfigError, overrides: dict[str, Any]) -> ConfigErr
 
 
 def set_dotted(data: dict[str, Any], dotted: str, value: Any) -> None:
+    """``data`` with ``dotted`` (``gp.population``) set to ``value``; a missing section is made.
+    A section that holds something else is refused, not replaced (its own error would be lost)."""
     *parents, last = dotted.split(".")
     node = data
-    for key in parents:
+    for depth, key in enumerate(parents):
         child = node.get(key)
-        child = dict(child) if isinstance(child, dict) else {}
+        if child is not None and not isinstance(child, dict):
+            where = ".".join(parents[: depth + 1])
+            raise ConfigError(f"cannot be set: {where} is {describe(child)}, not a mapping", source="--set", key=dotted)
+        child = dict(child or {})
         node[key] = child
         node = child
     node[last] = value

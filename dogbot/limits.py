@@ -25,3 +25,9 @@ MAX_WORKERS = 1_024
 
 MAX_SEEDS = 10_000
 """Seeds in one sweep (--seeds): each is a run folder."""
+
+MAX_EPISODES = 100_000_000
+"""A baseline's episode budget (--episodes): days of simulation on one core."""
+
+MAX_MAZES = 10_000
+"""evolution.validation.mazes and validate --mazes: test mazes per validation."""

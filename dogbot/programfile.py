@@ -39,7 +39,7 @@ import hashlib
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
 
 import pydantic
 from deap import gp
@@ -53,7 +53,7 @@ from dogbot.gp.tokens import from_tokens, split_program_text
 from dogbot.maze.loader import load_maze
 from dogbot.resources import resolve_maze, resolve_program, shipped_programs
 from dogbot.sim.simulator import MODEL_VERSION
-from dogbot.validation import MISSING, config_error_from, read_bytes, read_json, read_yaml
+from dogbot.validation import MISSING, config_error_from, describe, read_bytes, read_json, read_yaml
 
 SCHEMA_VERSION = 2
 READABLE_VERSIONS = (1, 2)  # 1 has no validation block; nothing else changed
@@ -188,8 +188,34 @@ def _records(path: Path, data: Any) -> list[tuple[str, dict[str, Any]]]:
         entries = data.get("entries")
         if not isinstance(entries, list) or not entries:
             raise ConfigError("expected a non-empty list of programs", source=path, key="entries")
-        return [(f"entries[{i}].", entry if isinstance(entry, dict) else {}) for i, entry in enumerate(entries)]
+        for i, entry in enumerate(entries):
+            if not isinstance(entry, dict):
+                raise ConfigError(f"expected a program record (a mapping), got {describe(entry)}", source=path,
+                                  key=f"entries[{i}]")
+        return [(f"entries[{i}].", entry) for i, entry in enumerate(entries)]
     raise ConfigError(f"expected {PROGRAM_FORMAT!r} or {HALL_FORMAT!r}, got {fmt!r}", source=path, key="format")
+
+
+class ValidationBlock(pydantic.BaseModel):
+    """A record's validation (or held-out) block, as far as it is read back: the figures the
+    summaries and the report print; the rest is kept as written."""
+
+    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+    trials: int = pydantic.Field(ge=1)
+    successes: int = pydantic.Field(ge=0)
+    rate: float = pydantic.Field(ge=0, le=1)
+    interval: Annotated[tuple[float, float], pydantic.Strict(False)]  # a JSON list
+
+
+def _check_blocks(path: Path, record: dict[str, Any], prefix: str) -> None:
+    for key in ("validation", "held_out"):
+        if record.get(key) is None:
+            continue
+        try:
+            ValidationBlock.model_validate(record[key])
+        except pydantic.ValidationError as error:
+            inner = config_error_from(error, path)
+            raise ConfigError(inner.message, source=path, key=f"{prefix}{key}" + (f".{inner.key}" if inner.key else "")) from None
 
 
 def _check_version(path: Path, record: dict[str, Any], prefix: str) -> None:
@@ -214,6 +240,7 @@ def _parse_record(path: Path, prefix: str, record: dict[str, Any], typing: str |
     if typing == "strict" and record_typing != "strict":
         raise ConfigError(f"a {record_typing} program cannot run with strict typing", source=path, key=f"{prefix}typing")
     tree = from_tokens(record.get("program"), make_pset(wanted), config.gp.max_depth, path, key=f"{prefix}program")
+    _check_blocks(path, record, prefix)
     mazes = [m if Path(m).is_absolute() else str(path.parent / m) for m in config.maze_files()]
     return tree, config.with_mazes(mazes)
 

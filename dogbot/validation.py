@@ -64,7 +64,9 @@ class Schema(pydantic.BaseModel):
       key when there is one: ``goal.raduis: unknown key; did you mean radius?``.
     """
 
-    model_config = pydantic.ConfigDict(extra="forbid", strict=True, frozen=True)
+    # Not a number or an infinity is never a setting: it would pass a bound such as ge=0 and
+    # surface as a traceback deep in the simulator, or as NaN fitness.
+    model_config = pydantic.ConfigDict(extra="forbid", strict=True, frozen=True, allow_inf_nan=False)
 
     @pydantic.model_validator(mode="before")
     @classmethod
@@ -108,8 +110,8 @@ def describe(value: Any) -> str:
         return f"a boolean ({str(value).lower()})"
     if isinstance(value, int):
         return f"an integer ({value})"
-    if isinstance(value, float):
-        return f"a number ({value:g})"
+    if isinstance(value, float):  # 10.0 stays 10.0: next to "expected an integer" it must not read as 10
+        return f"a number ({value:.1f})" if value.is_integer() and abs(value) < 1e16 else f"a number ({value:g})"
     if isinstance(value, str):
         shown = value if len(value) <= 30 else value[:27] + "..."
         return f"a string ({shown!r})"
@@ -207,7 +209,11 @@ def read_yaml(path: str | Path) -> tuple[Any, bytes]:
     """
     raw = read_bytes(path)
     try:
-        data = yaml.load(raw, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
+        text = raw.decode("utf-8")  # as every dogbot file (PyYAML would guess UTF-16 from two bytes)
+    except UnicodeDecodeError:
+        raise ConfigError("not utf-8 text", source=path) from None
+    try:
+        data = yaml.load(text, Loader=_UniqueKeyLoader)  # noqa: S506 - a SafeLoader subclass
     except yaml.MarkedYAMLError as error:
         mark = error.problem_mark or error.context_mark
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""

@@ -160,6 +160,10 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
         state = checkpoint.load(folder.checkpoint)
         if state.method != method:
             raise ConfigError(f"holds a {state.method} run, not {method}", source=folder.path)
+        for name, entry in (("best", state.best), ("solved", state.solved)):  # a damaged file: one line now
+            if entry is not None:
+                from_tokens(entry["program"], make_pset("strict"), max(config.gp.max_depth, 7), folder.checkpoint,
+                            key=f"{name}.program")
         if not checkpoint.can_resume(state):
             raise ConfigError(f"this {method} run was stopped at {state.episodes} episodes and cannot resume "
                               "(its learner keeps no state on disk); start it again", source=folder.path)

@@ -10,12 +10,13 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Any, Literal
+from typing import Annotated, Any, Literal
 
 import pydantic
 
 from dogbot.atomic import write_json
 from dogbot.errors import ConfigError
+from dogbot.evolve.checkpoint import Entry, Verdict
 from dogbot.evolve.logrow import LogRow
 from dogbot.validation import Schema, config_error_from, describe, read_json
 
@@ -69,7 +70,52 @@ def load(path: Path) -> BaselineState:
         _Schema.model_validate(data)
     except pydantic.ValidationError as error:
         raise config_error_from(error, path) from None
+    _check_learner(path, data["method"], data["learner"])
     return BaselineState(**data)
+
+
+def _check_learner(path: Path, method: str, learner: dict[str, Any] | None) -> None:
+    """The learner's state is its method's (a resume restores it as is)."""
+    if learner is None:
+        return
+    schema = LEARNERS.get(method)
+    if schema is None:
+        raise ConfigError(f"a {method} run keeps no learner state", source=path, key="learner")
+    try:
+        schema.model_validate(learner)
+    except pydantic.ValidationError as error:
+        inner = config_error_from(error, path)
+        raise ConfigError(inner.message, source=path, key="learner" + (f".{inner.key}" if inner.key else "")) from None
+
+
+class _Solved(Entry):
+    episodes: int = pydantic.Field(ge=0)  # the episodes the run took to find it
+
+
+class _Words(Schema):
+    state: int = pydantic.Field(ge=0, lt=2**128)
+    inc: int = pydantic.Field(ge=0, lt=2**128)
+
+
+class _PCG64(Schema):
+    """numpy's PCG64 state, as ``bit_generator.state`` gives it."""
+
+    bit_generator: Literal["PCG64"]
+    state: _Words
+    has_uint32: Literal[0, 1]
+    uinteger: int = pydantic.Field(ge=0, lt=2**32)
+
+
+class _RandomTables(Schema):
+    rng: _PCG64
+
+
+class _QLearning(_RandomTables):
+    q: list[Annotated[list[float], pydantic.Field(min_length=4, max_length=4)]] = pydantic.Field(min_length=64,
+                                                                                                  max_length=64)
+
+
+LEARNERS: dict[str, type[Schema]] = {"random": _RandomTables, "qlearning": _QLearning}  # PPO keeps none
 
 
 class _Schema(Schema):
@@ -78,10 +124,10 @@ class _Schema(Schema):
     episodes: int = pydantic.Field(ge=0)
     round: int = pydantic.Field(ge=0)
     learner: dict[str, Any] | None
-    best: dict[str, Any] | None
-    solved: dict[str, Any] | None
+    best: Entry | None
+    solved: _Solved | None
     finished: Literal["", "solved", "budget"]
     stopped: bool
     elapsed: float = pydantic.Field(ge=0)
     log: list[LogRow]
-    validated: list[dict[str, Any]]
+    validated: list[Verdict]

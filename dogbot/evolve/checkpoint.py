@@ -10,7 +10,7 @@ from __future__ import annotations
 import random
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
-from typing import Annotated, Any, Literal
+from typing import Any, Literal
 
 import pydantic
 
@@ -18,6 +18,7 @@ from dogbot.atomic import write_json
 from dogbot.errors import ConfigError
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.scoring import Evaluation
+from dogbot.programfile import ValidationBlock
 from dogbot.validation import Schema, config_error_from, describe, read_json
 
 CHECKPOINT_VERSION = 1
@@ -77,7 +78,9 @@ class _Confirmation(Schema):
     reached_goal: int = pydantic.Field(ge=0)
 
 
-class _Verdict(Schema):
+class Verdict(Schema):
+    """One verdict of the stopping rule."""
+
     key: list[str] = pydantic.Field(min_length=2)
     generation: int = pydantic.Field(ge=0)
     passed: bool
@@ -95,17 +98,9 @@ class _Remembered(_Record):
     key: list[str] = pydantic.Field(min_length=2)
 
 
-class _Validation(pydantic.BaseModel):
-    """A validation block: the figures the summary and the report read (the rest as written)."""
+class Entry(Schema):
+    """A program entry of a run's state: best, solved, the hall of fame (a baseline's too)."""
 
-    model_config = pydantic.ConfigDict(extra="allow", strict=True)
-    trials: int = pydantic.Field(ge=1)
-    successes: int = pydantic.Field(ge=0)
-    rate: float = pydantic.Field(ge=0, le=1)
-    interval: Annotated[tuple[float, float], pydantic.Strict(False)]  # a JSON list
-
-
-class _Entry(Schema):
     program: list[str] = pydantic.Field(min_length=1)
     text: str
     size: int
@@ -114,11 +109,11 @@ class _Entry(Schema):
     key: list[str] | None = None  # hall-of-fame entries: the behaviour key, its kind first
     mazes: list[int] | None = None  # a maze family: the seeds of the mazes its trials ran in
     confirmation: _Confirmation | None = None
-    validation: _Validation | None = None
+    validation: ValidationBlock | None = None
     record: _Record | None = None  # evolution.memory: the pooled record it was ranked on
 
 
-class _FameEntry(_Entry):
+class _FameEntry(Entry):
     key: list[str] = pydantic.Field(min_length=2)  # the hall of fame is kept by behaviour
 
 
@@ -141,12 +136,12 @@ class _CheckpointSchema(Schema):
     rng_state: list[Any]
     log: list[LogRow]
     hall_of_fame: list[_FameEntry]
-    best: _Entry | None
-    solved: _Entry | None
+    best: Entry | None
+    solved: Entry | None
     finished: Literal["", "solved", "generations"]
     elapsed: float = pydantic.Field(ge=0)
     novelty: _Novelty | None = None
-    validated: list[_Verdict] = []
+    validated: list[Verdict] = []
     memory: list[_Remembered] = []
 
     @pydantic.field_validator("rng_state")

@@ -157,9 +157,8 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
         state = folder.load_state()  # validated: one-line errors for a damaged file
         _check_contents(state, config, folder.checkpoint)
         if generations is not None and state.finished == "generations" and state.generation < generations:
-            raise ConfigError(
-                f"this run ended at its generation limit; it cannot be extended to {generations}", source=folder.path
-            )
+            raise UsageError(f"this run ended at its generation limit; it cannot be extended to {generations}",
+                             source="--generations")
         if generations is not None and state.finished and generations != limit:
             # Its stored limit is the budget the report judges it by: a finished run keeps it.
             raise UsageError(f"this run is finished ({state.finished}) with a limit of {limit} generations; "
@@ -169,6 +168,13 @@ def _reopen(folder: RunFolder, generations: int | None) -> RunHandle:
             raise UsageError(f"this run has evaluated generations 0-{state.generation - 1} and bred generation "
                              f"{state.generation}; give {state.generation} or more", source="--generations")
     else:
+        outputs = [name for name in ("best.json", "hall_of_fame.json") if (folder.path / name).exists()]
+        log = folder.path / "log.csv"
+        if log.is_file() and len(log.read_bytes().splitlines()) > 1:  # rows, not just the header
+            outputs.append(log.name)
+        if outputs:  # a run's results without its state: starting again would write over them
+            raise ConfigError(f"holds {', '.join(outputs)} but no checkpoint.json, so it cannot be resumed; "
+                              "restore the checkpoint, or start the run in another folder", source=folder.path)
         state = Evolution(experiment, LocalPool(experiment, 1)).initial_state()
     if generations is not None:
         folder.write_config(config)  # stored, so that a later resume without the option keeps the new limit

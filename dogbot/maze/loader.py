@@ -17,7 +17,7 @@ from dogbot.errors import ConfigError
 from dogbot.maze.freespace import goal_cells, occupancy, reachable, required_clearance
 from dogbot.maze.grid import GridMazeSpec, find, grid_walls, parse_rows
 from dogbot.maze.model import Goal, Maze
-from dogbot.maze.schema import MazeSpec
+from dogbot.maze.schema import MAX_SIDE, MazeSpec
 from dogbot.maze.shapes import body_wall_distance, point_distance
 from dogbot.robot import CLEARANCE, HALF_W, Pose
 from dogbot.validation import config_error_from, describe, read_yaml
@@ -71,6 +71,10 @@ def _from_grid(data: dict[str, object], raw: bytes, path: str | Path) -> Maze:
         raise config_error_from(error, path) from None
     cell = spec.grid.cell
     rows = parse_rows(spec.grid.rows, path)
+    for side, cells in (("columns", len(rows[0])), ("rows", len(rows))):
+        if cells * cell > MAX_SIDE:  # as a segment maze's bounds: the free-space grid stays small
+            raise ConfigError(f"{cells} {side} of {fmt(cell)} cm make a side of {fmt(cells * cell)} cm; at most "
+                              f"{fmt(MAX_SIDE)}", source=path, key="grid.rows")
     (sx, sy), (gx, gy) = find(rows, "S"), find(rows, "G")
     return Maze(
         name=spec.name,

@@ -50,7 +50,7 @@ class StartSpec(Schema):
 class GoalSpec(Schema):
     x: Number
     y: Number
-    radius: Length
+    radius: Side  # no larger than a maze can be
 
 
 class MazeSpec(Schema):

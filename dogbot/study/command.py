@@ -53,9 +53,12 @@ def sweep_command(
     if result.errors:
         for error in result.errors:  # in full: an unexpected error's traceback says where
             echo(f"failed: {error}")
-        label, _, message = result.errors[0].partition(": ")
+        first = result.errors[0]
+        label, colon, message = first.partition(": ")
+        lines = message.splitlines()  # a run's error ends in its reason; a pool's ("worker died") is one line
+        reason = f"{label}: {lines[-1]}" if colon and lines else first
         more = f" (and {len(result.errors) - 1} more)" if len(result.errors) > 1 else ""
-        raise SweepError(f"{label}: {message.splitlines()[-1]}{more}; the other runs are saved. Continue with: {again}")
+        raise SweepError(f"{reason}{more}; the other runs are saved. Continue with: {again}")
 
 
 def _same_command(config_files: Sequence[str], seeds: list[int], out: Path, settings: Sequence[str],

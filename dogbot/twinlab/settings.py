@@ -8,7 +8,8 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from dogbot.config import set_dotted, load_config, parse_settings
-from dogbot.errors import UsageError
+from dogbot.errors import ConfigError, UsageError
+from dogbot.resources import resolve_config
 from dogbot.twin.settings import TwinSettings
 from dogbot.validation import config_error_from
 
@@ -20,8 +21,9 @@ def twin_settings(config_file: str | Path | None, settings: Sequence[str]) -> tu
     Without a config only ``twin.*`` keys may be set."""
     overrides = parse_settings(settings)
     if config_file is not None:
-        config = load_config(config_file, overrides)
-        return config.twin, config.seed, Path(config_file).name
+        path = resolve_config(config_file)  # a file, or a shipped config's name
+        config = load_config(path, overrides)
+        return config.twin, config.seed, path.name
     data: dict[str, object] = {}
     for key, value in overrides.items():
         if not key.startswith(PREFIX):
@@ -30,5 +32,5 @@ def twin_settings(config_file: str | Path | None, settings: Sequence[str]) -> tu
     try:
         return TwinSettings.model_validate(data), 0, ""
     except ValidationError as error:
-        problem = config_error_from(error, "--set")
-        raise UsageError(problem.message, source="--set", key=f"{PREFIX}{problem.key}" if problem.key else None) from None
+        problem = config_error_from(error, "--set")  # a bad value, as with a config (exit 1)
+        raise ConfigError(problem.message, source="--set", key=f"{PREFIX}{problem.key}" if problem.key else None) from None

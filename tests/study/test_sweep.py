@@ -158,3 +158,20 @@ def test_a_failing_run_is_reported_and_the_others_finish(configs, tmp_path):
     assert "(and 1 more)" in error
     assert error.endswith(f"--out {out} " + " ".join(SMALL) + f" --generations {GENERATIONS} --workers 2")
     assert [s[0] for s in run_results(out).values()] == ["solved", "solved"]
+
+
+def test_a_worker_killed_outright_is_one_line_with_the_command_to_continue(configs, tmp_path, monkeypatch):
+    """A pool's own error (a worker the kernel killed, say for memory) has no run label."""
+    from dogbot.study import execute
+    from dogbot.study.sweep import SweepResult
+
+    def killed(plan, workers, again, show_progress):  # type: ignore[no-untyped-def]
+        return SweepResult(runs=2, computed=1, errors=["1 worker process(es) died (exit codes [-9])"])
+
+    monkeypatch.setattr(execute, "run_local", killed)
+    out = tmp_path / "s"
+    result = CliRunner().invoke(main, sweep_args([configs[1]], out, "--workers", "1", "--quiet"))
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    error = result.output.strip().splitlines()[-1]
+    assert error.startswith("Error: 1 worker process(es) died (exit codes [-9]); the other runs are saved. "
+                            f"Continue with: dogbot sweep {configs[1]} --seeds ")

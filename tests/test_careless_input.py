@@ -1,0 +1,151 @@
+"""What a careless user types, across commands: one line naming the file (or option) and the
+key, the exit code pinned, never a traceback and never a silent change of meaning."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+import yaml
+from click.testing import CliRunner
+
+from dogbot.cli import main
+
+REPO = Path(__file__).resolve().parents[1]
+MAZE1 = REPO / "mazes" / "maze1.yaml"
+QUICK = ["--workers", "1", "--generations", "0", "--set", "gp.population=8", "--set", "gp.parents=6",
+         "--set", "gp.offspring=8", "--set", "gp.elite=2", "--set", "evolution.validation.trials=5"]
+
+
+def invoke(*args: str):  # type: ignore[no-untyped-def]
+    return CliRunner().invoke(main, [str(a) for a in args])
+
+
+def one_line(result, code: int, line: str) -> None:  # type: ignore[no-untyped-def]
+    assert (result.exit_code, result.output) == (code, line + "\n"), result.output
+
+
+@pytest.fixture(scope="module")
+def run_folder(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("run") / "r"
+    assert invoke("evolve", "maze1", "--out", out, "-q", *QUICK).exit_code == 0
+    return out
+
+
+@pytest.mark.parametrize("setting, line", [
+    ("robot.gait.FORW.step=.nan", "Error: --set: robot.gait.FORW.step: must be a finite number, got a number (nan)"),
+    ("robot.gait.FORW.step_sd=.inf", "Error: --set: robot.gait.FORW.step_sd: must be a finite number, got a number (inf)"),
+    ("episode.steps_per_metre=.inf", "Error: --set: episode.steps_per_metre: must be a finite number, got a number (inf)"),
+])
+def test_not_a_number_or_infinity_is_refused_before_anything_runs(tmp_path: Path, setting: str, line: str) -> None:
+    one_line(invoke("evolve", "maze1", "--out", tmp_path / "r", "--set", setting, *QUICK), 1, line)
+    assert not (tmp_path / "r").exists()
+    config = tmp_path / "inf.yaml"
+    config.write_text(f"maze: {MAZE1}\nfitness: {{goal: .inf}}\n")
+    one_line(invoke("evolve", config, "--out", tmp_path / "r", *QUICK), 1,
+             f"Error: {config}: fitness.goal: must be a finite number, got a number (inf)")
+
+
+def test_set_into_a_section_that_is_not_a_mapping_is_refused_not_replaced(tmp_path: Path) -> None:
+    config = tmp_path / "list.yaml"
+    config.write_text(f"maze: {MAZE1}\ngp: [1, 2]\n")
+    one_line(invoke("evolve", config, "--out", tmp_path / "r", "--set", "gp.population=8"), 1,
+             "Error: --set: gp.population: cannot be set: gp is a list of 2, not a mapping")
+    one_line(invoke("evolve", "maze1", "--out", tmp_path / "r", "--set", "maze.cols=3"), 1,
+             "Error: --set: maze.cols: cannot be set: maze is a string ('../mazes/maze1.yaml'), not a mapping")
+
+
+def test_twin_commands_take_a_shipped_config_by_name_and_bad_values_exit_1() -> None:
+    from dogbot.errors import ConfigError
+    from dogbot.twinlab.settings import twin_settings
+
+    settings, seed, name = twin_settings("maze1", [])
+    assert name == "maze1.yaml" and seed == 1
+    with pytest.raises(ConfigError) as caught:
+        twin_settings(None, ["twin.friction=.nan"])
+    assert str(caught.value).startswith("--set: twin.friction: must be a finite number")
+
+
+@pytest.mark.parametrize("args, option", [
+    (["validate", "maze1-wall-follower", "--trials", "99999999"], "--trials"),
+    (["validate", "maze1-wall-follower", "--workers", "99999"], "--workers"),
+    (["replay", "maze1-wall-follower", "--steps", "999999999"], "--steps"),
+    (["baseline", "random", "maze1", "--episodes", "9999999999"], "--episodes"),
+])
+def test_sizes_on_the_command_line_are_bounded(args: list[str], option: str) -> None:
+    result = invoke(*args)
+    assert result.exit_code == 2 and f"Invalid value for '{option}'" in result.output and "is not in the range" in result.output
+
+
+def test_a_damaged_program_file_is_one_line(run_folder: Path, tmp_path: Path) -> None:
+    record = json.loads((run_folder / "best.json").read_text())
+    bad = tmp_path / "best.json"
+    bad.write_text(json.dumps({**record, "validation": "x"}))
+    one_line(invoke("validate", bad, "--trials", "1"), 1, f"Error: {bad}: validation: expected a mapping, got a string ('x')")
+    fame = json.loads((run_folder / "hall_of_fame.json").read_text())
+    fame["entries"][0] = "x"
+    (tmp_path / "hall.json").write_text(json.dumps(fame))
+    one_line(invoke("replay", tmp_path / "hall.json"), 1,
+             f"Error: {tmp_path / 'hall.json'}: entries[0]: expected a program record (a mapping), got a string ('x')")
+
+
+def test_mazes_are_bounded_in_size(tmp_path: Path) -> None:
+    data = yaml.safe_load(MAZE1.read_text())
+    data["goal"]["radius"] = 1e300
+    (tmp_path / "goal.yaml").write_text(yaml.safe_dump(data))
+    one_line(invoke("maze", "show", tmp_path / "goal.yaml", "-o", tmp_path / "x.png"), 1,
+             f"Error: {tmp_path / 'goal.yaml'}: goal.radius: must be less than or equal to 2000, got a number (1e+300)")
+    rows = ["#" * 40] + ["#S" + "." * 36 + "G#"] + ["#" * 40]
+    (tmp_path / "grid.yaml").write_text(yaml.safe_dump({"name": "big", "grid": {"cell": 500, "rows": "\n".join(rows)}}))
+    one_line(invoke("maze", "show", tmp_path / "grid.yaml", "-o", tmp_path / "x.png"), 1,
+             f"Error: {tmp_path / 'grid.yaml'}: grid.rows: 40 columns of 500 cm make a side of 20000 cm; at most 2000")
+    assert not (tmp_path / "x.png").exists()
+
+
+def test_a_run_folder_without_its_checkpoint_is_not_started_over(run_folder: Path, tmp_path: Path) -> None:
+    import shutil
+
+    folder = tmp_path / "r"
+    shutil.copytree(run_folder, folder)
+    (folder / "checkpoint.json").unlink()
+    best = (folder / "best.json").read_bytes()
+    one_line(invoke("evolve", "--resume", folder, "-q"), 1,
+             f"Error: {folder}: holds best.json, hall_of_fame.json, log.csv but no checkpoint.json, so it cannot be "
+             "resumed; restore the checkpoint, or start the run in another folder")
+    assert (folder / "best.json").read_bytes() == best
+
+
+@pytest.mark.parametrize("edit, line", [
+    (lambda d: d.update(learner={"rng": "x"}), "learner.rng: expected a mapping, got a string ('x')"),
+    (lambda d: d["learner"]["rng"].update(bit_generator="MT19937"), "learner.rng.bit_generator: "),
+    (lambda d: d["learner"].update(q=[[0.0] * 4] * 3), "learner.q: "),
+    (lambda d: d["best"].pop("evaluation"), "best.evaluation: missing"),
+    (lambda d: d["best"].update(program=["EVIL"]), "best.program[0]: unknown token 'EVIL'"),
+])
+def test_a_damaged_baseline_checkpoint_is_one_line_on_resume(tmp_path: Path, edit, line: str) -> None:
+    pytest.importorskip("gymnasium", reason="the gym extra is not installed (pip install 'dogbot[gym]')")
+    folder = tmp_path / "q"
+    made = invoke("baseline", "qlearning", "maze1", "--episodes", "30", "--seed", "3", "--out", folder, "-q",
+                  "--set", "evolution.validation.trials=5")
+    assert made.exit_code == 0, made.output
+    state = json.loads((folder / "checkpoint.json").read_text())
+    state.update(finished="", budget=60)
+    edit(state)
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    result = invoke("baseline", "qlearning", "--resume", folder, "-q")
+    assert result.exit_code == 1 and len(result.output.splitlines()) == 1, result.output
+    assert result.output.startswith(f"Error: {folder / 'checkpoint.json'}: {line}"), result.output
+
+
+def test_a_maze_given_as_a_config_a_float_count_and_non_utf8_yaml_say_what_they_are(tmp_path: Path) -> None:
+    one_line(invoke("evolve", MAZE1, "--out", tmp_path / "r"), 1,
+             f"Error: {MAZE1}: a maze, not a config: a config names it under maze: (or give a shipped config such as maze1)")
+    config = tmp_path / "float.yaml"
+    config.write_text(f"maze: {MAZE1}\ngp: {{population: 10.0}}\n")
+    one_line(invoke("evolve", config, "--out", tmp_path / "r"), 1,
+             f"Error: {config}: gp.population: expected an integer, got a number (10.0)")
+    (tmp_path / "utf16.yaml").write_bytes(b"\xff\xfe" + "maze: x\n".encode("utf-16-le"))
+    one_line(invoke("evolve", tmp_path / "utf16.yaml", "--out", tmp_path / "r"), 1,
+             f"Error: {tmp_path / 'utf16.yaml'}: not utf-8 text")
+    assert not (tmp_path / "r").exists()
