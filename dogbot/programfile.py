@@ -214,8 +214,7 @@ def _check_blocks(path: Path, record: dict[str, Any], prefix: str) -> None:
         try:
             ValidationBlock.model_validate(record[key])
         except pydantic.ValidationError as error:
-            inner = config_error_from(error, path)
-            raise ConfigError(inner.message, source=path, key=f"{prefix}{key}" + (f".{inner.key}" if inner.key else "")) from None
+            raise config_error_from(error, path, f"{prefix}{key}") from None
 
 
 def _check_version(path: Path, record: dict[str, Any], prefix: str) -> None:
@@ -231,8 +230,7 @@ def _parse_record(path: Path, prefix: str, record: dict[str, Any], typing: str |
     try:
         config = ExperimentConfig.model_validate(record.get("config"))
     except pydantic.ValidationError as error:
-        inner = config_error_from(error, path)
-        raise ConfigError(inner.message, source=path, key=f"{prefix}config" + (f".{inner.key}" if inner.key else "")) from None
+        raise config_error_from(error, path, f"{prefix}config") from None
     record_typing = record.get("typing")
     if record_typing not in TYPINGS:
         raise ConfigError(f"expected one of {', '.join(TYPINGS)}, got {record_typing!r}", source=path, key=f"{prefix}typing")

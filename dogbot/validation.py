@@ -169,8 +169,9 @@ def _message(error: Any) -> str:
     return message
 
 
-def config_error_from(error: pydantic.ValidationError, source: str | Path) -> ConfigError:
-    """The first problem in ``error`` as a one-line ConfigError with its key path.
+def config_error_from(error: pydantic.ValidationError, source: str | Path, prefix: str = "") -> ConfigError:
+    """The first problem in ``error`` as a one-line ConfigError with its key path (under
+    ``prefix``, the key of the validated value inside its file, e.g. ``learner``).
 
     Only the first error is reported: one line per run, the user fixes it and
     reruns. Use as ``raise config_error_from(e, path) from None``.
@@ -179,7 +180,10 @@ def config_error_from(error: pydantic.ValidationError, source: str | Path) -> Co
     loc = tuple(first["loc"])
     if first["type"] == UNKNOWN_KEY:  # raised by the section that holds the key: name the key itself
         loc += (first["ctx"]["key"],)
-    return ConfigError(_message(first), source=source, key=key_path(loc) or None)
+    key = key_path(loc)
+    if prefix:
+        key = prefix + (f".{key}" if key else "")
+    return ConfigError(_message(first), source=source, key=key or None)
 
 
 class _UniqueKeyLoader(yaml.SafeLoader):

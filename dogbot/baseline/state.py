@@ -84,8 +84,7 @@ def _check_learner(path: Path, method: str, learner: dict[str, Any] | None) -> N
     try:
         schema.model_validate(learner)
     except pydantic.ValidationError as error:
-        inner = config_error_from(error, path)
-        raise ConfigError(inner.message, source=path, key="learner" + (f".{inner.key}" if inner.key else "")) from None
+        raise config_error_from(error, path, "learner") from None
 
 
 class _Solved(Entry):

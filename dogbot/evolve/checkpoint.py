@@ -118,7 +118,7 @@ class _FameEntry(Entry):
 
 
 class _Novelty(Schema):
-    threshold: float = pydantic.Field(gt=0, allow_inf_nan=False)
+    threshold: float = pydantic.Field(gt=0)
     points: list[list[float]]
 
     @pydantic.field_validator("points")

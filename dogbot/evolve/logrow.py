@@ -12,8 +12,7 @@ from dogbot.validation import Schema
 
 
 class LogRow(Schema):
-    model_config = pydantic.ConfigDict(allow_inf_nan=False)  # a NaN fitness cannot be ranked
-
+    # No NaN or infinity (the Schema base refuses them): a NaN fitness cannot be ranked.
     generation: int = pydantic.Field(ge=0)
     evaluations: int = pydantic.Field(ge=0)  # episodes run (cache hits cost none)
     cache_hits: int = pydantic.Field(ge=0)

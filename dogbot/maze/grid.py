@@ -24,7 +24,7 @@ from pydantic import Field, Strict
 
 from dogbot.errors import ConfigError
 from dogbot.maze.model import Wall
-from dogbot.maze.schema import MAX_SIDE, Length, Number
+from dogbot.maze.schema import Length, Number, Side
 from dogbot.validation import Schema
 
 CELLS = "#.SG"
@@ -33,7 +33,7 @@ CELLS = "#.SG"
 class GridSpec(Schema):
     cell: Annotated[Length, Field(le=500)]
     heading: Annotated[Number, Field(ge=-360, le=360)] = 0.0
-    goal_radius: Annotated[Length, Field(le=MAX_SIDE)] | None = None
+    goal_radius: Side | None = None
     """Default: half a cell."""
     rows: Annotated[str, Strict()]
 
