@@ -30,7 +30,7 @@ from dogbot.limits import (
 from dogbot.maze.family import MazeFamily
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel, Motion
 from dogbot.twin.settings import TwinSettings
-from dogbot.validation import Schema, config_error_from, describe, read_yaml
+from dogbot.validation import SHA256_PATTERN, Schema, config_error_from, describe, read_yaml
 
 
 class MotionConfig(Schema):
@@ -242,7 +242,19 @@ def check_name(name: str) -> str:
     return name
 
 
-Sha256 = Annotated[str, Field(pattern=r"^[0-9a-f]{64}$")]
+Sha256 = Annotated[str, Field(pattern=SHA256_PATTERN)]
+
+
+def _hash_kind(value: Any) -> str | None:
+    return "<files>" if isinstance(value, list) else "<file>"
+
+
+# Tagged like ``maze``, so an error is the one of the form given (a list's bad item, not "expected
+# a string"), and the key path names no union member the user never wrote.
+HashSetting = Annotated[
+    Union[Annotated[Sha256, Tag("<file>")], Annotated[list[Sha256], Tag("<files>")]],
+    Discriminator(_hash_kind),
+]
 
 
 def _maze_kind(value: Any) -> str | None:
@@ -268,7 +280,7 @@ class ExperimentConfig(Schema):
     name: str = ""  # "": the config file's stem
     seed: int = Field(0, ge=0)
     maze: MazeSetting
-    maze_sha256: Sha256 | list[Sha256] | None = None
+    maze_sha256: HashSetting | None = None
     robot: RobotConfig = RobotConfig()
     episode: EpisodeConfig = EpisodeConfig()
     fitness: FitnessConfig = FitnessConfig()

@@ -150,6 +150,11 @@ def _yaml_number_hint(value: Any) -> str:
     return ""
 
 
+SHA256_PATTERN = r"^[0-9a-f]{64}$"
+_PATTERNS = {SHA256_PATTERN: "a SHA-256 digest (64 lowercase hex digits)"}
+"""What each ``Field(pattern=...)`` of the schemas asks for, in words."""
+
+
 def _message(error: Any) -> str:
     kind = error["type"]
     if kind == "extra_forbidden":
@@ -158,6 +163,8 @@ def _message(error: Any) -> str:
         return "missing (required)"
     if kind in _EXPECTED:
         return f"expected {_EXPECTED[kind]}, got {describe(error['input'])}{_yaml_number_hint(error['input'])}"
+    if kind == "string_pattern_mismatch":  # pydantic prints the regular expression
+        return f"expected {_PATTERNS.get(error['ctx']['pattern'], 'text of another form')}, got {describe(error['input'])}"
     message = str(error["msg"])
     # pydantic words bounds as "Input should be greater than 0"; say what the user wrote.
     if message.startswith("Input should be "):

@@ -149,3 +149,16 @@ def test_a_maze_given_as_a_config_a_float_count_and_non_utf8_yaml_say_what_they_
     one_line(invoke("evolve", tmp_path / "utf16.yaml", "--out", tmp_path / "r"), 1,
              f"Error: {tmp_path / 'utf16.yaml'}: not utf-8 text")
     assert not (tmp_path / "r").exists()
+
+
+@pytest.mark.parametrize("setting, key", [
+    ('"zz"', "maze_sha256"),
+    ('["zz"]', "maze_sha256[0]"),
+])
+def test_a_bad_maze_hash_names_the_key_the_user_wrote_and_what_a_hash_is(tmp_path: Path, setting: str, key: str) -> None:
+    # The key path carries no union member (``maze_sha256.constrained-str``), and a list's bad item is
+    # reported, not "expected a string"; the message says what a hash looks like, not the pattern.
+    config = tmp_path / "hash.yaml"
+    config.write_text(f"maze: [{MAZE1}]\nmaze_sha256: {setting}\n")
+    one_line(invoke("evolve", config, "--out", tmp_path / "r", *QUICK), 1,
+             f"Error: {config}: {key}: expected a SHA-256 digest (64 lowercase hex digits), got a string ('zz')")
