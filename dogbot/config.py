@@ -28,6 +28,7 @@ from dogbot.limits import (
     MAX_WORKERS,
 )
 from dogbot.maze.family import MazeFamily
+from dogbot.resources import resolve_maze
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel, Motion
 from dogbot.twin.settings import TwinSettings
 from dogbot.validation import SHA256_PATTERN, Schema, config_error_from, describe, read_yaml
@@ -371,7 +372,8 @@ def parse_config(data: Any, source: str | Path) -> ExperimentConfig:
 
 def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
                 flags: dict[str, Any] | None = None) -> ExperimentConfig:
-    """Load a config file. Maze and seed_from paths are relative to the config file;
+    """Load a config file. Maze and seed_from paths are relative to the config file (those
+    of ``overrides``, typed on the command line, to the working directory);
     ``name`` defaults to the file's stem. ``overrides`` (``--set``) and ``flags``
     (options such as ``--generations``, which win) map dotted keys to values.
     Every override is checked, also one that a flag replaces: a typo in ``--set``
@@ -381,7 +383,8 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
     if isinstance(data, dict) and "maze" not in data and ({"start", "grid"} & data.keys()):
         raise ConfigError("a maze, not a config: a config names it under maze: (or give a shipped config such as "
                           "maze1)", source=path)
-    config = _parse_with(data, path, overrides or {})
+    overrides = _from_working_directory(overrides or {})
+    config = _parse_with(data, path, overrides)
     if flags:
         config = _parse_with(data, path, {**(overrides or {}), **flags})
 
@@ -398,7 +401,39 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
             updates["name"] = check_name(path.stem)
         except ValueError as error:
             raise ConfigError(f"the file name gives the default: {error}; set name:", source=path, key="name") from None
-    return config.model_copy(update=updates)
+    config = config.model_copy(update=updates)
+    if "maze" in overrides:
+        check_maze_exists(config, "--set")
+    return config
+
+
+def _from_working_directory(overrides: dict[str, Any]) -> dict[str, Any]:
+    """``overrides`` with their file paths made absolute from the working directory, where the
+    user typed them: ``maze`` (a path, or the name of a shipped maze such as ``maze1-uturn``; a
+    family given as a mapping is no path) and ``init.seed_from``."""
+    def here(value: Any, key: str, shipped: bool) -> Any:
+        if isinstance(value, list):
+            return [here(item, f"{key}[{i}]", shipped) for i, item in enumerate(value)]
+        if not isinstance(value, str) or Path(value).is_absolute():
+            return value
+        if shipped and not Path(value).exists():
+            try:
+                return str(resolve_maze(value))
+            except ConfigError as error:
+                raise ConfigError(f"{value}: {error.message}", source="--set", key=key) from None
+        return str(Path.cwd() / value)
+
+    shipped = {"maze": True, "init.seed_from": False}
+    return {key: here(value, key, shipped[key]) if key in shipped else value for key, value in overrides.items()}
+
+
+def check_maze_exists(config: ExperimentConfig, source: str | Path, key_prefix: str = "") -> None:
+    """The maze file's own errors name the maze; a missing one is the config's problem: name both."""
+    files = config.maze_files()
+    for i, path in enumerate(files):
+        if not Path(path).is_file():
+            key = f"{key_prefix}maze" + (f"[{i}]" if not isinstance(config.maze, str) else "")
+            raise ConfigError(f"{path}: no such maze file", source=source, key=key)
 
 
 def _parse_with(data: Any, path: Path, overrides: dict[str, Any]) -> ExperimentConfig:

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from dogbot.config import ExperimentConfig
+from dogbot.config import ExperimentConfig, check_maze_exists
 from dogbot.episode.body import Body, Controller, Referee
 from dogbot.episode.fitness import FitnessFunction, paper_fitness
 from dogbot.episode.runner import Episode, EpisodeLimits, EpisodeResult, run_episode
@@ -54,15 +54,6 @@ def shortest_path(maze: Maze) -> float:
 
 def step_limit(maze: Maze, steps_per_metre: float, max_steps: int) -> int:
     return max(1, min(max_steps, math.ceil(steps_per_metre * shortest_path(maze) / 100)))
-
-
-def check_maze_exists(config: ExperimentConfig, source: str | Path, key_prefix: str = "") -> None:
-    """The maze file's own errors name the maze; a missing one is the config's problem: name both."""
-    files = config.maze_files()
-    for i, path in enumerate(files):
-        if not Path(path).is_file():
-            key = f"{key_prefix}maze" + (f"[{i}]" if not isinstance(config.maze, str) else "")
-            raise ConfigError(f"{path}: no such maze file", source=source, key=key)
 
 
 @dataclass

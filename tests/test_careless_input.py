@@ -162,3 +162,25 @@ def test_a_bad_maze_hash_names_the_key_the_user_wrote_and_what_a_hash_is(tmp_pat
     config.write_text(f"maze: [{MAZE1}]\nmaze_sha256: {setting}\n")
     one_line(invoke("evolve", config, "--out", tmp_path / "r", *QUICK), 1,
              f"Error: {config}: {key}: expected a SHA-256 digest (64 lowercase hex digits), got a string ('zz')")
+
+
+def test_a_maze_set_on_the_command_line_is_a_path_from_the_working_directory(tmp_path: Path, monkeypatch) -> None:
+    # A shipped config lives inside the package: its own maze paths are relative to it, but a path the
+    # user types is relative to where they typed it, and a missing one blames --set, not the config.
+    (tmp_path / "mine.yaml").write_bytes((REPO / "mazes" / "maze2.yaml").read_bytes())
+    monkeypatch.chdir(tmp_path)
+    assert invoke("evolve", "maze1", "--set", "maze=mine.yaml", "--out", "r", "-q", *QUICK).exit_code == 0
+    stored = yaml.safe_load((tmp_path / "r" / "config.yaml").read_text())
+    assert stored["maze_sha256"] == json.loads((tmp_path / "r" / "best.json").read_text())["config"]["maze_sha256"]
+    from dogbot.maze.loader import load_maze
+    assert stored["maze_sha256"] == load_maze(tmp_path / "mine.yaml").sha256
+    # A shipped maze by name, as a config is given.
+    assert invoke("evolve", "maze1", "--set", "maze=[mine.yaml, maze1-uturn]", "--out", "r2", "-q", *QUICK).exit_code == 0
+    stored = yaml.safe_load((tmp_path / "r2" / "config.yaml").read_text())
+    assert stored["maze_sha256"][1] == load_maze(REPO / "mazes" / "maze1-uturn.yaml").sha256
+    result = invoke("evolve", "maze1", "--set", "maze=[mine.yaml, gone.yaml]", "--out", "r3", *QUICK)
+    assert (result.exit_code, result.output.partition(" (shipped:")[0]) == (
+        1, "Error: --set: maze[1]: gone.yaml: no such maze file, and no shipped maze of that name")
+    one_line(invoke("evolve", "maze1", "--set", f"maze={tmp_path / 'gone.yaml'}", "--out", "r3", *QUICK), 1,
+             f"Error: --set: maze: {tmp_path / 'gone.yaml'}: no such maze file")
+    assert not (tmp_path / "r3").exists()

@@ -13,11 +13,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from dogbot.config import load_config
+from dogbot.config import check_maze_exists, load_config
 from dogbot.errors import ConfigError, DogbotError
 from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.runfolder import RunFolder
-from dogbot.experiment import check_maze_exists
 from dogbot.resources import resolve_config
 from dogbot.study.manifest import Manifest, merge_manifest, write_manifest
 from dogbot.study.runs import RunSpec, missing_pictures
