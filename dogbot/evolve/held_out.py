@@ -14,12 +14,15 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Annotated, Any
+
+import pydantic
 
 from dogbot.atomic import write_json
 from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError, UsageError
-from dogbot.validation import read_json
+from dogbot.programfile import ValidationBlock
+from dogbot.validation import config_error_from, read_json
 
 KEY = "held_out"
 RECORD_FILE = "best.json"
@@ -64,6 +67,48 @@ def read(folder: Path) -> dict[str, Any] | None:
     block = data.get(KEY) if isinstance(data, dict) else None
     if block is None:
         return None
-    if not isinstance(block, dict) or not isinstance(block.get("family"), dict) or "test" not in block:
+    if not isinstance(block, dict):
         raise ConfigError("not a held-out block of dogbot validate --record", source=path, key=KEY)
+    try:
+        HeldOutBlock.model_validate(block)
+    except pydantic.ValidationError as error:
+        raise config_error_from(error, path, KEY) from None
     return block
+
+
+class _Figures(pydantic.BaseModel):
+    """The block's ``family`` figures the report reads."""
+
+    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+    mazes: int = pydantic.Field(ge=1)
+    passed: int = pydantic.Field(ge=0)
+
+    @pydantic.model_validator(mode="after")
+    def _at_most_all(self) -> "_Figures":
+        if self.passed > self.mazes:
+            raise ValueError(f"passed: {self.passed} of {self.mazes} mazes")
+        return self
+
+
+class _Validation(pydantic.BaseModel):
+    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+    min_rate: Annotated[float, pydantic.Strict(False)] = pydantic.Field(ge=0, le=1)
+    min_mazes: Annotated[float, pydantic.Strict(False)] = pydantic.Field(ge=0, le=1)
+
+
+class _Test(pydantic.BaseModel):
+    """How the block was made (``test_entry``), as far as the report reads and compares it."""
+
+    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+    family: dict[str, Any]
+    validation: _Validation
+    trials_per_maze: int = pydantic.Field(ge=1)
+    skip_mazes: int = pydantic.Field(ge=0)
+    settings: dict[str, Any]
+    body: str
+
+
+class HeldOutBlock(ValidationBlock):
+    family: _Figures
+    passed: bool
+    test: _Test

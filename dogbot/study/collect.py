@@ -43,6 +43,11 @@ class RunRecord:
         return self.budget if self.budget is not None else nominal_budget(self.config)
 
     @property
+    def episodes(self) -> int:
+        """Episodes the run spent in all (its log's evaluations)."""
+        return int(sum(row["evaluations"] for row in self.log))
+
+    @property
     def solved_episodes(self) -> int | None:
         """Episodes run up to and including the round or generation that solved it."""
         return None if self.solved_generation is None else self.episodes_until(self.solved_generation)
@@ -74,15 +79,16 @@ class RunRecord:
 
 
 def find_run_folders(directories: Sequence[str | Path]) -> list[Path]:
-    """Folders (at any depth, the given ones included) that hold checkpoint.json and config.yaml."""
-    found: set[Path] = set()
+    """Folders (at any depth, the given ones included) that hold checkpoint.json, each once however
+    it is reached (a directory given twice, by another path or through a link). One without its
+    config.yaml is found too, for the report to name as unreadable rather than leave out unsaid."""
+    found: dict[Path, Path] = {}
     for directory in map(Path, directories):
         if not directory.is_dir():
             raise ConfigError("not a directory", source=directory)
-        for marker in directory.rglob("checkpoint.json"):
-            if (marker.parent / "config.yaml").is_file():
-                found.add(marker.parent)
-    return sorted(found)
+        for marker in sorted(directory.rglob("checkpoint.json")):
+            found.setdefault(marker.parent.resolve(), marker.parent)
+    return sorted(found.values())
 
 
 def read_run(folder: Path) -> RunRecord:

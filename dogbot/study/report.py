@@ -27,6 +27,7 @@ from dogbot.study.table import (
     best_by_generation,
     group_runs,
     held_out_summary,
+    repeated_runs,
     success_curve,
     summarise,
 )
@@ -62,6 +63,9 @@ def build_report(directories: Sequence[str], out: str | Path | None = None,
     unreadable = [str(error) for error in errors]
     for problem in unreadable:
         warn(f"skipped an unreadable run: {problem}")
+    records, repeated = repeated_runs(records)
+    for problem in repeated:
+        warn(f"skipped a repeated run: {problem}")
     groups = group_runs(records)
     rows = [summarise(group, budget=budget) for group in groups]
     curves = {f"{g.label} ({count(len(g.runs), 'run')})": success_curve(g) for g in groups}
@@ -79,7 +83,7 @@ def build_report(directories: Sequence[str], out: str | Path | None = None,
         held_csv = out.parent / f"{out.stem}-held-out.csv"
         write_text(held_csv, held_out_csv(held))
         written.append(held_csv)
-    write_text(out, to_markdown(groups, rows, directories, written[0], pictures, unreadable, budget, held))
+    write_text(out, to_markdown(groups, rows, directories, written[0], pictures, unreadable, budget, held, repeated))
     return [out, csv_file, *written]
 
 
@@ -89,7 +93,7 @@ def to_csv(rows: Sequence[Row]) -> str:
     writer = csv.DictWriter(buffer, fieldnames=list(records[0]), lineterminator="\n")
     writer.writeheader()
     for record in records:
-        writer.writerow({k: ("" if v is None else f"{v:.6g}" if isinstance(v, float) else v) for k, v in record.items()})
+        writer.writerow({k: ("" if v is None else repr(v) if isinstance(v, float) else v) for k, v in record.items()})
     return buffer.getvalue()
 
 
@@ -156,9 +160,11 @@ def table_cells(row: Row, budget: int | None = None) -> list[str]:
              effort, _number(row.median_best), robust, median_rate, row.search, share, episode_effort, f"{row.budget:,}"]
     if budget is not None:
         within = dash
-        if row.within is not None and row.runs and row.budget >= budget:
-            low, high = wilson_interval(row.within, row.runs)
-            within = f"{row.within}/{row.runs} ({low:.0%}–{high:.0%})"
+        if row.within is not None and row.judged:
+            low, high = wilson_interval(row.within, row.judged)
+            within = f"{row.within}/{row.judged} ({low:.0%}–{high:.0%})"
+            if row.judged < row.runs:
+                within += f"; {count(row.runs - row.judged, 'run')} stopped sooner unsolved"
         cells.append(within)
     return cells
 
@@ -183,17 +189,25 @@ def _finish_hint(unfinished: Sequence[RunRecord]) -> str:
 
 
 def _number(value: float | None) -> str:
-    return "—" if value is None else f"{value:,.0f}" if abs(value) >= 100 else f"{value:g}"
+    """A figure for people: whole above 100, but a median between two runs keeps its half."""
+    if value is None:
+        return "—"
+    if abs(value) < 100:
+        return f"{value:g}"
+    return f"{value:,.1f}" if value * 2 == round(value * 2) and value != round(value) else f"{value:,.0f}"
 
 
 def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Sequence[str], success_png: Path,
                 pictures: dict[str, Path], unreadable: Sequence[str] = (), budget: int | None = None,
-                held: Sequence[HeldOutRow] = ()) -> str:
+                held: Sequence[HeldOutRow] = (), repeated: Sequence[str] = ()) -> str:
     folders = count(sum(r.runs + r.unfinished for r in rows), "run folder")
     lines = ["# dogbot report", "", f"{folders} under {', '.join(map(str, directories))}.", ""]
     if unreadable:
         lines += [f"**{count(len(unreadable), 'unreadable run folder')}, left out:**", ""]
         lines += [f"- {problem}" for problem in unreadable] + [""]
+    if repeated:
+        lines += [f"**{count(len(repeated), 'repeated run')}, left out (each run counts once):**", ""]
+        lines += [f"- {problem}" for problem in repeated] + [""]
     header = HEADER if budget is None else (*HEADER, f"solved within {budget:,} episodes (95 % CI)")
     lines += ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(table_cells(row, budget)) + " |" for row in rows]
@@ -218,7 +232,9 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "E in episodes: Koza's measure with time counted in episodes, min over e of e·R(z), P(e) the share "
               "of runs solved within e episodes: the same for every method. Episode budget: what a run could "
               "spend (evolution: (population + generations·offspring)·trials·mazes per trial, without its stop, "
-              "cache or goal trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many." if budget else "."), ""]
+              "cache or goal trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many, and of their runs those "
+                                  "solved within it or that ran that many (a run that reached its generation limit sooner, "
+                                  "since cache hits cost no episodes, is not judged there)." if budget else "."), ""]
     if held:
         lines += held_out_lines(held)
     for group, row in zip(groups, rows):

@@ -73,7 +73,8 @@ class Row:
     median_maze_share: float | None = None  # a maze family: the share of test mazes passed, median over runs
     episode_effort: EpisodeEffort = EpisodeEffort(math.inf, None, None)  # Koza's E in episodes, every method
     budget: int = 0  # episodes a run could spend (evolution: nominal, without stop, cache or goal trials)
-    within: int | None = None  # runs solved within the report's --budget episodes (None: not asked)
+    within: int | None = None  # runs solved within the report's --budget episodes (None: not asked, or not allowed them)
+    judged: int | None = None  # runs judged at that budget: solved within it, or ran at least that many episodes
 
     def to_csv(self) -> dict[str, Any]:
         effort = self.effort
@@ -91,8 +92,22 @@ class Row:
             "search": self.search, "median_test_maze_share": self.median_maze_share,
             "effort_episodes_z99": None if math.isinf(self.episode_effort.episodes) else int(self.episode_effort.episodes),
             "effort_episodes_at": self.episode_effort.at, "effort_episodes_runs": self.episode_effort.runs_needed,
-            "episode_budget": self.budget, "solved_within_budget": self.within,
+            "episode_budget": self.budget, "solved_within_budget": self.within, "judged_at_budget": self.judged,
         }
+
+
+def repeated_runs(records: Sequence[RunRecord]) -> tuple[list[RunRecord], list[str]]:
+    """The records with each run once, and a line for each left out: a folder whose config and
+    seed another folder already has (a copy) would count one run twice."""
+    seen: dict[tuple[str, str, int], RunRecord] = {}
+    kept, repeated = [], []
+    for record in records:
+        first = seen.setdefault((record.name, fingerprint(record), record.seed), record)
+        if first is record:
+            kept.append(record)
+        else:
+            repeated.append(f"{record.folder}: the same config and seed ({record.seed}) as {first.folder}")
+    return kept, repeated
 
 
 def group_runs(records: Sequence[RunRecord]) -> list[Group]:
@@ -176,8 +191,19 @@ def summarise(group: Group, z: float = 0.99, budget: int | None = None) -> Row:
         median_maze_share=statistics.median(shares) if shares else None,
         episode_effort=episode_effort([r.solved_episodes for r in runs], z),
         budget=first.episode_budget,
-        within=None if budget is None else sum(1 for r in solved if r.solved_episodes <= budget),  # type: ignore[operator]
+        **_within(runs, first.episode_budget, budget),
     )
+
+
+def _within(runs: Sequence[RunRecord], allowed: int, budget: int | None) -> dict[str, int | None]:
+    """Runs solved within ``budget`` episodes, of those that can be judged there: a group allowed
+    fewer episodes has no figure, and a run that stopped sooner unsolved (evolution's generation
+    limit, reached with fewer episodes since cache hits cost none) is not a failure at ``budget``."""
+    if budget is None or allowed < budget:
+        return {"within": None, "judged": None}
+    within = [r for r in runs if r.solved_episodes is not None and r.solved_episodes <= budget]
+    judged = len(within) + sum(1 for r in runs if r not in within and r.episodes >= budget)
+    return {"within": len(within), "judged": judged}
 
 
 def success_curve(group: Group) -> list[float]:
@@ -225,7 +251,8 @@ def held_out_summary(group: Group) -> HeldOutRow | None:
     blocks = [r.held_out for r in group.runs if r.held_out is not None]
     if not blocks:
         return None
-    tests = [json.dumps(b["test"], sort_keys=True) for b in blocks]
+    # How many mazes were tested is in the figures, not the test entry: it must match too.
+    tests = [json.dumps({"test": b["test"], "mazes": b["family"]["mazes"]}, sort_keys=True) for b in blocks]
     common = max(tests, key=lambda t: (tests.count(t), -tests.index(t)))  # the most common; the first of equals
     same = [b for b, t in zip(blocks, tests) if t == common]
     first = group.first

@@ -230,3 +230,60 @@ def test_a_baselines_curves_run_to_its_last_round_not_to_the_configs_generations
     curve = success_curve(group)
     assert len(curve) == 13 and curve[11] == 0.0 and curve[12] == 0.5
     assert len(best_by_generation(group)) == 13
+
+
+def test_a_run_is_counted_once_however_it_is_reached(tmp_path):
+    for seed in (0, 1):
+        write_run(tmp_path / "r" / f"s{seed}", seed=seed, solved_at=1 if seed == 0 else None)
+    (tmp_path / "link").symlink_to(tmp_path / "r")
+    out = tmp_path / "x.md"
+    given = [tmp_path / "r", tmp_path / "link", tmp_path / "r" / "s0", tmp_path / "r" / ".." / "r"]
+    result = CliRunner().invoke(main, ["report", *map(str, given), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert (report_rows(out)["A"]["runs"], report_rows(out)["A"]["solved"]) == ("2", "1")
+    # A copy of a run folder is the same run: counted once, and said so.
+    import shutil
+    shutil.copytree(tmp_path / "r" / "s1", tmp_path / "r" / "s1-old")
+    result = CliRunner().invoke(main, ["report", str(tmp_path / "r"), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert report_rows(out)["A"]["runs"] == "2"
+    line = f"{tmp_path / 'r' / 's1-old'}: the same config and seed (1) as {tmp_path / 'r' / 's1'}"
+    assert f"skipped a repeated run: {line}" in result.output
+    assert "**1 repeated run, left out (each run counts once):**" in out.read_text() and f"- {line}" in out.read_text()
+
+
+def test_a_run_folder_without_its_config_is_named_not_dropped(tmp_path):
+    for seed in (0, 1):
+        write_run(tmp_path / "r" / f"s{seed}", seed=seed)
+    (tmp_path / "r" / "s1" / "config.yaml").unlink()
+    out = tmp_path / "x.md"
+    result = CliRunner().invoke(main, ["report", str(tmp_path / "r"), "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert f"skipped an unreadable run: {tmp_path / 'r' / 's1' / 'config.yaml'}: no such file" in result.output
+    assert report_rows(out)["A"]["runs"] == "1" and "**1 unreadable run folder, left out:**" in out.read_text()
+
+
+def test_a_budget_judges_only_the_runs_that_were_allowed_it(tmp_path):
+    """--budget B: a run that reached its generation limit unsolved with fewer than B episodes (cache
+    hits cost none) did not fail at B; a group allowed fewer than B episodes has no figure at all."""
+    import dataclasses
+
+    from dogbot.study.report import table_cells
+
+    for seed in range(4):
+        write_run(tmp_path / "r" / f"s{seed}", seed=seed, solved_at=1 if seed < 2 else None)
+    records = [read_run(tmp_path / "r" / f"s{seed}") for seed in range(4)]
+    spent = [[60, 57], [60, 60], [20] * 6, [1] * 6]  # solved after 117 and 120; 120 and 6 in all
+    records = [dataclasses.replace(r, log=[dict(row, evaluations=e) for row, e in zip(r.log, episodes)])
+               for r, episodes in zip(records, spent)]
+    group, = group_runs(records)
+    assert records[0].episode_budget == 170  # every budget below is allowed
+    row = summarise(group, budget=117)
+    assert (row.within, row.judged) == (1, 3)  # s0 within; s1 solved later and s2 unsolved, both after 120; s3 ran 6
+    row = summarise(group, budget=121)
+    assert (row.within, row.judged) == (2, 2)  # s2 and s3 stopped unsolved before 121: not failures there
+    assert table_cells(row, 121)[-1] == "2/2 (34%–100%); 2 runs stopped sooner unsolved"
+    assert table_cells(summarise(group), None)[5] == "118.5"  # the median of 117 and 120 keeps its half
+    too_many = summarise(group, budget=10 * records[0].episode_budget)
+    assert (too_many.within, too_many.judged) == (None, None) and too_many.to_csv()["solved_within_budget"] is None
+    assert table_cells(too_many, 10 * records[0].episode_budget)[-1] == "—"
