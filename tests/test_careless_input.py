@@ -122,6 +122,8 @@ def test_a_run_folder_without_its_checkpoint_is_not_started_over(run_folder: Pat
     (lambda d: d["learner"].update(q=[[0.0] * 4] * 3), "learner.q: "),
     (lambda d: d["best"].pop("evaluation"), "best.evaluation: missing"),
     (lambda d: d["best"].update(program=["EVIL"]), "best.program[0]: unknown token 'EVIL'"),
+    (lambda d: d.update(finished="solved"), "finished: 'solved' with solved null"),
+    (lambda d: d.update(round=d["round"] + 1), "round: 2 with 1 log rows (one per round run)"),
 ])
 def test_a_damaged_baseline_checkpoint_is_one_line_on_resume(tmp_path: Path, edit, line: str) -> None:
     pytest.importorskip("gymnasium", reason="the gym extra is not installed (pip install 'dogbot[gym]')")

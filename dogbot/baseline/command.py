@@ -13,7 +13,7 @@ from typing import Any
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
 
-from dogbot.baseline.run import advance, check_extra, prepare
+from dogbot.baseline.run import advance, check_extra, prepare, restart_advice
 from dogbot.baseline.state import BaselineState, can_resume
 from dogbot.config import parse_settings
 from dogbot.errors import Interrupted
@@ -72,7 +72,7 @@ def baseline_command(method: str, config_file: str | None, *, episodes: int | No
         state = handle.state
         where = f"interrupted after {state.episodes} episodes"
         if not can_resume(state):
-            raise Interrupted(f"{where}; a {method} run cannot resume: start it again") from None
+            raise Interrupted(f"{where}; a {method} run cannot resume: {restart_advice(handle.folder.path)}") from None
         raise Interrupted(f"{where}; checkpoint saved. Resume with: dogbot baseline {method} "
                           f"--resume {handle.folder.path}") from None
     echo(summary(state, str(handle.folder.path)))

@@ -50,6 +50,7 @@ Scored = tuple[Table, Evaluation]
 EndRound = Callable[[int, Sequence[Scored]], bool]
 """Called by a learner after each round with the episodes it ran and its scored tables; True: stop."""
 
+TRAINING_METHODS = ("qlearning", "ppo")  # they train in episodes of their own; random tables are only scored
 LEARNING_STREAM = 4  # episode_seed stream of training episodes (0 scoring, 1 confirmation, 2 validation, 3 random programs)
 
 
@@ -166,7 +167,7 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
                             key=f"{name}.program")
         if not checkpoint.can_resume(state):
             raise ConfigError(f"this {method} run was stopped at {state.episodes} episodes and cannot resume "
-                              "(its learner keeps no state on disk); start it again", source=folder.path)
+                              f"(its learner keeps no state on disk); {restart_advice(folder.path)}", source=folder.path)
         return Handle(folder, config, run_experiment(config, str(folder.config_file)), state)
     if method not in METHODS:
         raise ConfigError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}", source="METHOD")
@@ -178,9 +179,13 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     config = baseline_config(load_config(config_file, extra))
     experiment = run_experiment(config, str(config_file))  # a family: generation 0's draw
     budget = episodes if episodes is not None else nominal_budget(config)
-    if budget < scoring_episodes(config):
+    scoring = scoring_episodes(config)
+    if budget < scoring:
         raise ConfigError(f"{budget} episodes cannot score one program on evolution.trials = "
                           f"{config.evolution.trials} in {config.mazes_per_evaluation} maze(s)", source="--episodes")
+    if budget == scoring and method in TRAINING_METHODS:
+        raise ConfigError(f"{budget} episodes leave a {method} run none to train in after its one scoring "
+                          f"({scoring} episodes): give more", source="--episodes")
     stamp = time.strftime("%Y%m%d-%H%M%S")
     folder = RunFolder(Path(out) if out is not None else Path("runs") / f"{config.name}-{method}-{config.seed}-{stamp}")
     folder.check_new()
@@ -195,6 +200,11 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
         return Handle(folder, stored, experiment, state, new=True)
     here = stored.with_mazes([m.source for m in experiment.mazes])
     return Handle(folder, here, Experiment(here, experiment.maze, experiment.others), state, new=True)
+
+
+def restart_advice(folder: Path) -> str:
+    """What to do with a run that cannot resume: its folder holds a run, so a new one needs it gone."""
+    return f"to start it again, remove {folder} or give another --out"
 
 
 Reporter = Callable[[BaselineState, dict[str, Any]], None]
@@ -241,6 +251,7 @@ def advance(handle: Handle, report: Reporter | None = None) -> BaselineState:
         if not state.finished:  # the learner ran out of budget inside a round
             state.finished = "budget"
     state.stopped = False
+    _save(handle)  # training is over: a Ctrl-C in the validation resumes into it (PPO's learner could not resume)
     _validate_best(handle)
     _save(handle)
     finish(handle)

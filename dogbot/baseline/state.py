@@ -130,3 +130,12 @@ class _Schema(Schema):
     elapsed: float = pydantic.Field(ge=0)
     log: list[LogRow]
     validated: list[Verdict]
+
+    @pydantic.model_validator(mode="after")
+    def _consistent(self) -> "_Schema":
+        # What the summary and the report read together must agree, or they fail later with a traceback.
+        if (self.finished == "solved") != (self.solved is not None):
+            raise ValueError(f"finished: {self.finished!r} with solved {'set' if self.solved else 'null'}")
+        if self.round != len(self.log):
+            raise ValueError(f"round: {self.round} with {len(self.log)} log rows (one per round run)")
+        return self

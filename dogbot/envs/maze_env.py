@@ -206,7 +206,12 @@ class MazeEnv(gym.Env[np.ndarray, int]):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         options = options or {}
-        maze = int(options.get("maze", 0))
+        maze = options.get("maze", 0)
+        if not isinstance(maze, (int, np.integer)) or isinstance(maze, bool):  # 1.9 is no maze, nor is None
+            raise ValueError(f"options['maze']: {maze!r} is not a maze's index (a whole number)")
+        maze = int(maze)
+        if "maze_seed" in options and self.family is None:
+            raise ValueError("options['maze_seed']: only a maze family's environment draws mazes by seed")
         if self.family is not None:
             # The maze first, then the noise, both from the generator a seed resets.
             self.maze_seed = self._maze_seed(options.get("maze_seed"))
@@ -227,6 +232,8 @@ class MazeEnv(gym.Env[np.ndarray, int]):
         episode = self._episode
         if episode is None or episode.stop_reason is not None:
             raise ResetNeeded("call reset() before step(): the episode is over or has not begun")
+        if not self.action_space.contains(action):  # -1 would index RIGHT, 2.7 LEFT
+            raise ValueError(f"action {action!r} is not one of {len(ACTIONS)} ({', '.join(ACTIONS)} = 0-{len(ACTIONS) - 1})")
         episode.step(ACTIONS[int(action)])
         reward = 0.0
         distance = self._referee_distance()

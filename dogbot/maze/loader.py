@@ -117,6 +117,12 @@ def check_maze(maze: Maze, source: str | Path) -> None:
     _check_inside(maze, "start", start.x, start.y, source)
     _check_inside(maze, "goal", goal.x, goal.y, source)
 
+    to_goal = math.hypot(goal.x - start.x, goal.y - start.y)
+    if to_goal <= goal.radius:  # the referee's test: every episode would end at its start, before a step
+        raise ConfigError(f"({fmt(start.x)}, {fmt(start.y)}) is inside the goal circle ({fmt(round(to_goal, 1))} cm "
+                          f"from its centre, radius {fmt(goal.radius)}): every episode would end before its first step",
+                          source=source, key="start")
+
     walls = maze.all_walls()
     need = required_clearance(maze)
     half = maze.wall_thickness / 2

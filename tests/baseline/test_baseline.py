@@ -79,6 +79,7 @@ def test_a_stopped_ppo_run_says_it_cannot_resume(tmp_path):
     result = CliRunner().invoke(main, ["baseline", "ppo", "--resume", str(tmp_path / "p")])
     assert result.exit_code == 1
     assert "cannot resume" in result.output and len(result.output.strip().splitlines()) == 1
+    assert f"to start it again, remove {tmp_path / 'p'} or give another --out" in result.output
     assert "(a PPO run cannot resume: remove it and start it again)" in unfinished_hint(tmp_path / "p")
     # Killed outright (kill -9, a crash), the run never marked itself stopped: still refused,
     # where resuming would start an untrained PPO at the old episode count.
@@ -254,3 +255,41 @@ def test_a_ppo_round_trains_eight_episodes_for_each_maze_it_is_scored_in(tmp_pat
     assert rows and all(row["evaluations"] - scored >= N_ENVS * 3 for row in rows)
     single = run("ppo", tmp_path / "one", config="maze1")  # one rollout a round, as before
     assert all(row["evaluations"] - 3 < 2 * N_ENVS for row in outcome(single)["log"])  # maze1: 3 trials
+
+
+def test_ctrl_c_in_the_final_validation_leaves_the_run_finished_and_resumable(monkeypatch, tmp_path):
+    """105 episodes: one round of 100 trained and 3 scored leaves 2, too few for another, so training
+    ends inside the learner. That end is saved before the best's validation: a Ctrl-C there resumes
+    into the validation (a PPO run, whose learner cannot resume, would otherwise be lost)."""
+    import dataclasses
+
+    import dogbot.baseline.run as baseline_run
+    from dogbot.baseline.state import can_resume, load
+
+    advance(prepare("qlearning", "maze1", episodes=105, seed=3, out=tmp_path / "whole", overrides=CUT))
+
+    def interrupted(handle):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(baseline_run, "_validate_best", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        advance(prepare("qlearning", "maze1", episodes=105, seed=3, out=tmp_path / "cut", overrides=CUT))
+    state = load(tmp_path / "cut" / "checkpoint.json")
+    assert (state.finished, state.episodes) == ("budget", 103)
+    assert can_resume(dataclasses.replace(state, method="ppo"))
+    monkeypatch.undo()
+    advance(prepare("qlearning", None, resume=tmp_path / "cut"))
+    assert outcome(tmp_path / "cut") == outcome(tmp_path / "whole")
+
+
+@pytest.mark.parametrize("method, refused", [("qlearning", True), ("random", False)])
+def test_a_budget_of_one_scoring_leaves_a_learner_nothing_to_train_in(tmp_path, method, refused):
+    result = CliRunner().invoke(main, ["baseline", method, "maze1", "--episodes", "3", "--out", str(tmp_path / "r"), "-q"])
+    if refused:
+        assert (result.exit_code, result.output) == (
+            1, "Error: --episodes: 3 episodes leave a qlearning run none to train in after its one scoring (3 episodes): "
+               "give more\n")
+        assert not (tmp_path / "r").exists()
+    else:  # random tables are only scored: one scoring is a run
+        assert result.exit_code == 0, result.output
+        assert (tmp_path / "r" / "best.json").is_file()

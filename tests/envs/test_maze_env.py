@@ -287,3 +287,22 @@ def test_mazes_in_turn_gives_each_reset_without_a_maze_the_next_one():
     assert drawn == [names[1], names[2], names[0], names[1]]
     assert env.reset(seed=0, options={"maze": 0})[1]["maze"] == names[0]  # named: used, the turn kept
     assert env.reset(seed=0)[1]["maze"] == names[2]
+
+
+@pytest.mark.parametrize("action", [-1, 4, 2.7, np.array([1]), "FORW"])
+def test_an_action_outside_the_space_is_refused_not_reinterpreted(action):
+    env = MazeEnv(maze="maze1")
+    env.reset(seed=0)
+    with pytest.raises(ValueError, match=r"^action .* is not one of 4 \(FORW, BACK, LEFT, RIGHT = 0-3\)$"):
+        env.step(action)
+    env.step(np.int64(2))  # numpy's integers are actions, as Discrete.sample() gives them
+
+
+@pytest.mark.parametrize("options, says", [
+    ({"maze": 1.9}, r"options\['maze'\]: 1.9 is not a maze's index"),
+    ({"maze": None}, r"options\['maze'\]: None is not a maze's index"),
+    ({"maze_seed": 5}, r"options\['maze_seed'\]: only a maze family's environment draws mazes by seed"),
+])
+def test_a_reset_option_that_names_no_maze_is_refused(options, says):
+    with pytest.raises(ValueError, match=says):
+        MazeEnv(maze="maze1").reset(seed=0, options=options)

@@ -98,6 +98,8 @@ GEOMETRY_ERRORS = [
     # 15 cm from the wall clears the 12.5 cm radius, but the 30 cm long body facing the wall does not fit.
     (set_in("start", {"x": 65, "y": 100, "heading": 0}), "start: the robot's body at heading 0° overlaps walls[0]"),
     (set_in("goal", {"x": 80, "y": 100, "radius": 25}), "goal: centre (80, 100) is inside walls[0]"),
+    (set_in("goal", {"x": 40, "y": 50, "radius": 25}),
+     "start: (40, 30) is inside the goal circle (20 cm from its centre, radius 25): every episode would end before its first step"),
     (
         set_in("walls", [[80, 0, 80, 240]]),
         "goal: cannot be reached from the start: the robot needs gaps of 23 cm between walls",
