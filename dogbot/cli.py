@@ -248,7 +248,14 @@ def flash_legs(port, leg, baud, retries, enable_cop, build_only, out) -> None:  
         for path in build_images(Path(out)):
             click.echo(f"wrote {path}")
         return
-    flash(port, leg, int(baud), retries=retries, cop=enable_cop, ask=lambda text: click.pause(text), say=click.echo)
+    flash(port, leg, int(baud), retries=retries, cop=enable_cop, ask=wait_for_enter, say=click.echo)
+
+
+def wait_for_enter(text: str) -> None:
+    """Wait for Enter before the next step at a board. Ctrl-C or the end of the input stops the
+    command (``Aborted!``, exit 1). Not ``click.pause``: it returns on Ctrl-C, on any key, and at once
+    without a terminal, and the next board would be flashed as the wrong leg."""
+    click.prompt(text, default="", show_default=False, prompt_suffix=" ")
 
 
 @main.command("flash-brain")
@@ -265,7 +272,7 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
     if not build_only and not port:
         raise click.UsageError("--port is required to flash (or use --build-only --out DIR)")
     run_flash(best, port, int(baud), build_only=build_only, out=out, retries=retries, cop=enable_cop,
-              ask=lambda text: click.pause(text), say=click.echo)
+              ask=wait_for_enter, say=click.echo)
 
 
 @main.command()

@@ -13,7 +13,7 @@ would end without running any ``finally``, so a robot session would leave its
 legs in their last stroke (the boards' watchdog stops them 1 s later) and an
 evolution would lose the generation in progress. SIGTERM or SIGHUP that the
 process was started to ignore (``nohup``) stays ignored. ``interruptible()`` lets
-Ctrl-C through at once where the code waits on a person (a prompt).
+them through at once where the code waits on a person (a prompt).
 """
 
 from __future__ import annotations
@@ -65,19 +65,26 @@ def deferred_interrupts() -> Iterator[None]:
             signal.signal(signum, handler)
 
 
+def _raise_now(signum: int, frame: FrameType | None) -> None:
+    raise KeyboardInterrupt
+
+
 @contextmanager
 def interruptible() -> Iterator[None]:
-    """Inside ``deferred_interrupts()``: Ctrl-C raises at once (a Ctrl-C already pressed, on
-    entry), for code that waits on a person rather than on the simulator."""
+    """Inside ``deferred_interrupts()``: Ctrl-C, SIGTERM and SIGHUP raise at once (one already
+    received, on entry), for code that waits on a person rather than on the simulator: a
+    ``kill`` must not wait for someone to answer a prompt. A signal the process ignores stays ignored."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
     check_interrupt()
-    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    previous = {signum: signal.signal(signum, _raise_now) for signum in DEFERRED
+                if signum == signal.SIGINT or signal.getsignal(signum) is _on_sigint}
     try:
         yield
     finally:
-        signal.signal(signal.SIGINT, previous)
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 def ignore_interrupts() -> None:

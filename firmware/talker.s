@@ -101,6 +101,7 @@ frame:
         blo     bad
         addb    buf+3
         adca    #0
+        bcs     bad             ; past $FFFF: the sum wraps below EEPROM_END
         cpd     #EEPROM_END
         bhi     bad
 write:

@@ -18,7 +18,7 @@ def load(path: Path) -> bincopy.BinFile:
     image = bincopy.BinFile()
     try:
         image.add_srec(text)
-    except bincopy.Error as error:
+    except (bincopy.Error, ValueError) as error:  # bincopy lets a non-hex digit through as ValueError
         raise ConfigError(f"not a valid S19 image: {error}", source=path) from None
     return image
 

@@ -98,6 +98,7 @@ def measure(
                 say(f"{behaviour}: {cycles} cycles" + ("" if board else "; place the robot with room to walk"))
                 start = pose(f"{behaviour} start pose (x y heading)")
                 for cycle in range(1, cycles + 1):
+                    check_interrupt()  # a signal taken during the pose prompt: no swing after it
                     robot.body.step(behaviour)
                     end = pose(f"{behaviour} after cycle {cycle}/{cycles} (x y heading)")
                     text += ",".join([behaviour, *(f"{v:g}" for v in (*start, *end))]) + "\n"

@@ -4,7 +4,8 @@ The body has already halted when an exception gets here (the episode
 runner's, or the caller's, ``finally``), and ``open_robot`` has released the
 port; this layer turns what happened into the single line the user sees:
 normal end, Ctrl-C (``Interrupted``, exit 130), or a hardware error with the
-state of the legs appended.
+state of the legs appended; a normal end whose STOP could not be written is a
+hardware error too.
 """
 
 from __future__ import annotations
@@ -41,5 +42,8 @@ def stop_report(port: str | None, echo: Callable[[str], None]) -> Iterator[list]
         if not safety():
             raise
         raise HardwareError(f"{error.message}; {safety()}", source=error.source, key=error.key) from None
+    if any(getattr(b, "halt_error", None) is not None for b in bodies):
+        # The episode ended, but its STOP never reached the legs: not a success (exit 1, not 0).
+        raise HardwareError(f"the episode ended, but {safety()}", source=port)
     if port:
         echo(f"done{where}: {safety()}")

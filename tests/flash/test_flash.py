@@ -42,8 +42,8 @@ def flash(name: str, leg: str = "LF", **kwargs: object) -> None:
     flash_legs(f"fakehc11://{name}", leg, 7812, sleep=lambda _: None, say=lambda _: None, **kwargs)  # type: ignore[arg-type]
 
 
-def cli(*args: str) -> tuple[int, str]:
-    result = CliRunner().invoke(main, ["flash-legs", *args])
+def cli(*args: str, keys: str = "") -> tuple[int, str]:
+    result = CliRunner().invoke(main, ["flash-legs", *args], input=keys)
     return result.exit_code, result.output
 
 
@@ -130,9 +130,11 @@ def test_line_and_board_faults_are_one_clear_error(faults: dict[str, object], me
 
 def test_cli_reports_faults_as_one_line_exit_1() -> None:
     board("mute", silent=True)
-    code, out = cli("--port", "fakehc11://mute", "--leg", "RF")
+    code, out = cli("--port", "fakehc11://mute", "--leg", "RF", keys="\n" * 3)  # Enter at each of the 3 retries
     assert code == 1
-    assert out.startswith("Error: fakehc11://mute: no echo from the board") and out.count("\n") == 1
+    *prompts, error = out.splitlines()
+    assert error.startswith("Error: fakehc11://mute: no echo from the board") and error.endswith("(4 attempts); EEPROM untouched")
+    assert len(prompts) == 3 and all("Press the board's reset" in line for line in prompts)
 
 
 @pytest.mark.parametrize(
@@ -266,3 +268,34 @@ def test_a_serial_adapter_unplugged_mid_flash_is_one_line(monkeypatch: pytest.Mo
     assert out.startswith("Error: fakehc11://unplugged: LF: the serial link failed (write failed")
     assert "EEPROM left incomplete" in out
     assert bytes(fake.eeprom[:2]) == TRAP
+
+
+def test_the_cli_stops_at_a_prompt_without_input_and_flashes_nothing() -> None:
+    # click.pause returned at once without a terminal (and on any key, and on Ctrl-C): the board on
+    # the port, still in bootstrap mode, was flashed as the next leg.
+    fake = board("prompt")
+    result = CliRunner().invoke(main, ["flash-legs", "--port", "fakehc11://prompt", "--leg", "all"], input="")
+    assert result.exit_code == 1
+    assert "Connect the LF board to fakehc11://prompt" in result.output and "Aborted!" in result.output
+    assert "bytes programmed" not in result.output and "RF" not in result.output
+    assert bytes(fake.eeprom) == bytes(p.EEPROM_SIZE) and fake.violations == []
+
+
+def test_a_prompt_at_a_board_stops_on_ctrl_c(monkeypatch) -> None:
+    import click
+
+    from dogbot.cli import wait_for_enter
+
+    def ctrl_c(prompt: str) -> str:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(click.termui, "visible_prompt_func", ctrl_c)
+    with pytest.raises(click.Abort):
+        wait_for_enter("Press the board's reset, then Enter")
+
+
+def test_an_s19_file_with_a_character_that_is_not_hex_is_one_line(tmp_path: Path) -> None:
+    bad = tmp_path / "bad.s19"
+    bad.write_text("S1ZZ00B6\n")  # bincopy raises ValueError here, not its own error
+    with pytest.raises(ConfigError, match=rf"^{bad}: not a valid S19 image: non-hexadecimal number"):
+        images.load(bad)

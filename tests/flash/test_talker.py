@@ -52,7 +52,7 @@ def test_a_frame_with_a_bad_sum_is_refused_and_nothing_is_written(talker: Talker
     assert fake().eeprom[:2] == bytes([0, 1])
 
 
-@pytest.mark.parametrize("address", [0x0000, 0xB5FF, 0xB7F9, 0x1030, 0xF800])
+@pytest.mark.parametrize("address", [0x0000, 0xB5FF, 0xB7F9, 0x1030, 0xF800, 0xFFF8])  # $FFF8 + 8 wraps to 0
 def test_writes_outside_the_eeprom_or_config_are_refused(talker: Talker, address: int) -> None:
     eeprom, target = bytes(fake().eeprom), fake().read(address, 8)
     with pytest.raises(LinkError, match="refused"):

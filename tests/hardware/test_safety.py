@@ -186,6 +186,26 @@ def test_a_signal_the_process_ignores_stays_ignored() -> None:
         signal.signal(signal.SIGHUP, previous)
 
 
+def test_sigterm_at_a_prompt_raises_at_once_but_an_ignored_sighup_stays_ignored() -> None:
+    """calibrate --port waits on a person for each pose: a kill must not wait for the answer
+    (and then strobe a swing), as Ctrl-C does not; nohup's ignored SIGHUP stays ignored there too."""
+    import time
+
+    from dogbot.interrupt import deferred_interrupts, interruptible
+
+    previous = signal.signal(signal.SIGHUP, signal.SIG_IGN)
+    try:
+        with pytest.raises(KeyboardInterrupt), deferred_interrupts(), interruptible():
+            os.kill(os.getpid(), signal.SIGHUP)
+            assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+            os.kill(os.getpid(), signal.SIGTERM)
+            time.sleep(5)  # a prompt's wait: the signal ends it
+            raise AssertionError("SIGTERM waited for the prompt")
+        assert signal.getsignal(signal.SIGHUP) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGHUP, previous)
+
+
 def test_a_trace_that_cannot_be_written_names_it_and_the_legs_still_stop(best_json: Path, boards: Boards) -> None:
     from dogbot.errors import OutputError
 
@@ -194,3 +214,25 @@ def test_a_trace_that_cannot_be_written_names_it_and_the_legs_still_stop(best_js
     assert str(caught.value) == "/dev/full: No space left on device"
     _assert_stopped(boards[0])
 
+
+
+def test_a_stop_that_cannot_be_written_at_a_normal_end_is_an_error(best_json: Path, boards: Boards,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    # The episode ran to its end and the port went away under the final STOP: "done" and exit 0
+    # would tell the user the legs stopped when only the boards' watchdog will stop them.
+    from dogbot.hardware.link import Link
+
+    real_stop = Link.stop
+
+    def stop_fails_after_steps(self: Link) -> None:
+        if any(boards[0].latched):  # a behaviour was strobed: this is the episode's end, not the start
+            raise HardwareError("link lost: No such device", source="sim")
+        real_stop(self)
+
+    monkeypatch.setattr(Link, "stop", stop_fails_after_steps)
+    lines: list[str] = []
+    with pytest.raises(HardwareError) as caught:
+        replay(str(best_json), port="sim", steps=2, sim_speed=0, echo=lines.append)
+    assert str(caught.value) == ("sim: the episode ended, but STOP could not be written (sim: link lost: No such "
+                                 "device); the boards stop on their own within 1 s")
+    assert not any(line.startswith("done") for line in lines)
