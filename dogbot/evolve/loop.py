@@ -2,9 +2,12 @@
 
 Each generation: every program is scored on ``trials`` noisy episodes whose
 seeds depend only on (run seed, generation, trial), so all programs of a
-generation face the same noise and the elite is re-tested every generation
-(with ``evolution.memory``, and ranked on all its trials so far:
-dogbot.evolve.memory).
+generation face the same noise, and a program that comes back is re-tested on
+new seeds (with ``evolution.memory``, and ranked on all its trials so far:
+dogbot.evolve.memory). The next generation is the offspring alone: an elite
+program comes back through reproduction's copies, each drawn from the elite at
+random, so with few offspring one may miss a generation (about
+``offspring x p_reproduction / elite`` copies each: 5 for the paper's 500 and 10).
 The ``parents`` best are kept (truncation); ``offspring`` new programs are
 bred from them with the four operators. A program that reaches the goal in all
 its trials is a candidate; with ``stop_on_success`` the run ends when a
@@ -41,7 +44,7 @@ from dogbot.evolve.novelty import NoveltyArchive, novelty_order
 from dogbot.evolve.racing import evaluate_generation
 from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.scoring import Evaluation, evaluate_key
-from dogbot.evolve.selection import best_first, entry_rank_key, parent_order, rank_key
+from dogbot.evolve.selection import best_distinct, best_first, entry_rank_key, parent_order, rank_key
 from dogbot.experiment import Experiment, episode_seed
 from dogbot.gp.controller import BehaviourKey, behaviour_key
 from dogbot.gp.population import random_population
@@ -164,7 +167,7 @@ class Evolution:
         # Best first; ties keep population order, so the ranking is deterministic.
         order = best_first(scores)
 
-        self._update_hall_of_fame(state, trees, keys, evaluations, records, order, g)
+        self._update_hall_of_fame(state, trees, keys, evaluations, records, scores, g)
         best_i = order[0]
         if state.best is None or scores[best_i] > entry_rank_key(state.best, rank):
             state.best = self._entry(trees[best_i], evaluations[best_i], g, records[best_i])
@@ -241,11 +244,11 @@ class Evolution:
             entry["mazes"] = list(family.drawn)  # the trials' mazes: its generation's draw
         return entry
 
-    def _update_hall_of_fame(self, state, trees, keys, evaluations, records, order, g) -> None:  # type: ignore[no-untyped-def]
+    def _update_hall_of_fame(self, state, trees, keys, evaluations, records, scores, g) -> None:  # type: ignore[no-untyped-def]
         """The best distinct behaviours ever seen, each by its smallest program."""
         rank = self.config.selection.rank
         entries = {tuple(e["key"]): e for e in state.hall_of_fame}
-        for i in order[: HALL_OF_FAME_SIZE * 4]:
+        for i in best_distinct(keys, [len(t) for t in trees], scores, HALL_OF_FAME_SIZE):
             key = key_json(keys[i])
             entry = self._entry(trees[i], evaluations[i], g, records[i])
             entry["key"] = key

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import random
 import threading
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from typing import Any
 
 from deap import tools
@@ -61,6 +61,20 @@ def ranked(evaluations: Sequence[Evaluation], rank: str) -> list[int]:
 def best_first(scores: Sequence[tuple[float, ...]]) -> list[int]:
     """Indices of ``scores`` (rank keys, larger is better) best first, ties in their order."""
     return sorted(range(len(scores)), key=lambda i: tuple(-v for v in scores[i]))
+
+
+def best_distinct(keys: Sequence[Hashable], sizes: Sequence[int], scores: Sequence[tuple[float, ...]],
+                  count: int) -> list[int]:
+    """The ``count`` best distinct behaviours (``keys``), each by the index of its smallest program,
+    best first and the smaller of equals first. Copies of a behaviour share its score; looking at
+    the whole population, not a window of its best, keeps many copies of a few from crowding out
+    the rest (reproduction makes about 50 of 500)."""
+    smallest: dict[Hashable, int] = {}
+    for i, key in enumerate(keys):
+        j = smallest.get(key)
+        if j is None or sizes[i] < sizes[j]:
+            smallest[key] = i
+    return sorted(smallest.values(), key=lambda i: (tuple(-v for v in scores[i]), sizes[i], i))[:count]
 
 
 class _Fitness:

@@ -295,3 +295,18 @@ def test_randomized_episodes_differ_from_calibrated_ones_and_repeat(tmp_path):
     once = evaluate_key(randomized, key, seeds)
     assert evaluate_key(randomized, key, seeds) == once
     assert [t.final for t in evaluate_key(plain, key, seeds).trials] != [t.final for t in once.trials]
+
+
+def test_the_hall_of_fame_is_the_best_distinct_behaviours_not_a_window_of_copies():
+    """45 copies of one behaviour at the top (reproduction makes about 50 of 500) must not crowd out
+    the next best behaviours; each behaviour is kept at its smallest copy, the smaller of equals first."""
+    from dogbot.evolve.selection import best_distinct
+
+    keys = ["A"] * 45 + [f"B{i}" for i in range(11)] + ["B3"]
+    sizes = [9] * 44 + [5] + [7] * 11 + [3]  # A's smallest copy is its last; B3 has a smaller copy at the end
+    scores = [(100.0,)] * 45 + [(90.0 - i,) for i in range(11)] + [(87.0,)]
+    chosen = best_distinct(keys, sizes, scores, 10)
+    assert [keys[i] for i in chosen] == ["A"] + [f"B{i}" for i in range(9)]
+    assert chosen[0] == 44 and chosen[4] == 56  # the smallest copies
+    tied = best_distinct(["x", "y", "z"], [6, 4, 4], [(1.0,)] * 3, 2)
+    assert tied == [1, 2]  # equals: the smaller first, then population order
