@@ -2,7 +2,7 @@
 # generation evaluates every program in 2 perfect mazes drawn afresh from the
 # train seeds (3-4 x 3-4 cells of 70 cm, dogbot maze generate), the same 2
 # for all programs, 3 fresh episodes in each. Validation runs in the first 40
-# test mazes, which no run ever trains on, and passes when the program
+# test mazes, whose layouts no run ever trains on, and passes when the program
 # reaches the goal in all 10 fresh episodes in at least 95 % of them (38 of
 # 40; dogbot validate BEST --family).
 #
@@ -17,7 +17,8 @@
 # in 10 episodes let through the two-rule right-wall follower (98 % of its
 # 400 gate episodes), which passes in exactly 90 of the 100 unseen mazes:
 # 6 of the 16 winners that passed in 90 sat on that threshold, while the
-# winners above 98.5 % passed in 96-99. With these settings 16 of 20 GP
+# winners above 98.5 % passed in 96-99. With these settings (and the family
+# split by seed only, before the split by layout) 16 of 20 GP
 # runs are solved, and every winner passes in 92-99 of the 100 unseen test
 # mazes 41-140 (median 96.5); random
 # search solves 2 of 20 (both winners pass in 99) and the hand-written wall

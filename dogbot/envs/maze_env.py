@@ -16,7 +16,7 @@ from gymnasium.error import ResetNeeded
 from dogbot.config import ExperimentConfig, load_config
 from dogbot.episode.runner import Episode
 from dogbot.errors import ConfigError
-from dogbot.evolve.family import draw_seeds, kept
+from dogbot.evolve.family import draw_seeds, in_split
 from dogbot.experiment import Experiment
 from dogbot.maze.family import MazeFamily
 from dogbot.resources import resolve_config, resolve_maze
@@ -284,9 +284,9 @@ class MazeEnv(gym.Env[np.ndarray, int]):
             return draw_seeds(self.config, self.np_random, 1, self.split)[0]
         first, last = family.seeds(self.split)
         whole = isinstance(chosen, (int, np.integer)) and not isinstance(chosen, bool)
-        if not (whole and first <= chosen <= last and kept(self.config, int(chosen))):
+        if not (whole and first <= chosen <= last and in_split(self.config, int(chosen), self.split)):
             raise ValueError(f"options['maze_seed']: {chosen!r} is not a maze the family keeps in its "
-                             f"{self.split} range ({first}-{last})")
+                             f"{self.split} range ({first}-{last}) with a {self.split} layout")
         return int(chosen)
 
     def _halt(self) -> None:

@@ -8,8 +8,10 @@ the draw is the same for any number of workers and after a resume, and no
 program can learn one maze by heart.
 
 Testing: validation runs in the test range's seeds in order, the first
-``evolution.validation.mazes`` that the family keeps, so every program of every
-run is measured in the same unseen mazes.
+``evolution.validation.mazes`` distinct test layouts that the family keeps, so
+every program of every run is measured in the same unseen mazes. Train and test
+are disjoint by layout (``MazeFamily.split_of``), not only by seed: small grids
+have few layouts, and the train range would hold every test maze otherwise.
 
 Solvability. The robot drifts right (FORW: a ~1 m arc), and a reactive
 program has one action for each set of touches, so some layouts no reactive
@@ -119,20 +121,28 @@ def _give_up(config: ExperimentConfig, found: int, wanted: int, tried: int, key:
                        "widen the range or relax maze.solvable", key=key)
 
 
+def in_split(config: ExperimentConfig, seed: int, split: str) -> bool:
+    """May maze ``seed`` serve ``split``: is its layout that split's (cheap, asked first) and kept?"""
+    return _family(config).split_of(seed) == split and kept(config, seed)
+
+
 def draw_seeds(config: ExperimentConfig, rng: np.random.Generator, count: int, split: str = "train") -> list[int]:
-    """``count`` distinct seeds of the family's ``split`` range ("train" or "test") that it keeps,
-    drawn uniformly by ``rng``, in draw order (generation draws; the Gymnasium environment's resets)."""
+    """``count`` seeds of the family's ``split`` range ("train" or "test") with distinct layouts of
+    that split that it keeps, drawn uniformly by ``rng``, in draw order (generation draws; the
+    Gymnasium environment's resets)."""
     family = _family(config)
     first, last = family.seeds(split)
     chosen: list[int] = []
+    layouts: set[str] = set()
     tried = 0
     while len(chosen) < count:
         if tried >= DRAWS_PER_MAZE * count:
             raise _give_up(config, len(chosen), count, tried, f"maze.{split}")
         seed = int(rng.integers(first, last, endpoint=True))
         tried += 1
-        if seed not in chosen and kept(config, seed):
+        if family.layout_key(seed) not in layouts and in_split(config, seed, split):
             chosen.append(seed)
+            layouts.add(family.layout_key(seed))
     return chosen
 
 
@@ -143,17 +153,21 @@ def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
 
 
 def held_out_seeds(config: ExperimentConfig, count: int, skip: int = 0) -> list[int]:
-    """The first ``count`` seeds of maze.test that the family keeps, after its first ``skip``
-    (the test mazes a run's validation gate chose its winner on are not unseen by that winner)."""
-    first, last = _family(config).test
+    """The test mazes: the first ``count`` seeds of maze.test with distinct test layouts that the
+    family keeps, after its first ``skip`` (the test mazes a run's validation gate chose its winner
+    on are not unseen by that winner). Distinct, so no maze counts twice and none skipped comes back."""
+    family = _family(config)
+    first, last = family.test
     wanted = skip + count
     chosen: list[int] = []
+    layouts: set[str] = set()
     seed = first
     while len(chosen) < wanted:
         if seed > last or seed - first >= DRAWS_PER_MAZE * wanted:
             raise _give_up(config, len(chosen), wanted, seed - first, "maze.test")
-        if kept(config, seed):
+        if family.layout_key(seed) not in layouts and in_split(config, seed, "test"):
             chosen.append(seed)
+            layouts.add(family.layout_key(seed))
         seed += 1
     return chosen[skip:]
 

@@ -7,8 +7,9 @@ In a config, ``maze:`` may be a family instead of a file::
       rows: [3, 4]
       cell: 70              # cm (dogbot maze generate's options, same defaults)
       train: [0, 999999]    # the seeds evolution draws its mazes from (inclusive)
-      test: [1000000, 1099999]   # the seeds validation runs in: never trained on
+      test: [1000000, 1099999]   # the seeds validation runs in, in order
       per_generation: 4     # mazes per generation, shared by every program
+      test_share: 0.25      # of the layouts, kept for testing only (by a hash of each layout)
       solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
 
 Maze ``s`` of a family is ``dogbot maze generate --seed s`` with its columns and
@@ -17,12 +18,20 @@ rows drawn (when given as ranges) from a generator of their own seeded by
 keeps only the layouts some reference program solves, which is a selection
 (dogbot.evolve.family says how, and why).
 
+Train and test are disjoint by layout, not only by seed: the generator makes
+few distinct layouts on small grids (a 3 x 3 family a few dozen), so a million
+train seeds would hold every test layout many times. A layout's hash puts it in
+one split (``test_share`` of them in test), a draw takes only its split's
+layouts, and the test mazes are distinct layouts in the test range's order.
+
 ``drawn`` is set by dogbot, not by hand: the seeds of the mazes a config stands
 for right now (one generation's draw, or one test maze).
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 from functools import lru_cache
 from typing import Annotated, Any, Literal
 
@@ -31,7 +40,7 @@ from pydantic import BeforeValidator, Field, ValidationInfo, field_validator, mo
 from pydantic_core import PydanticCustomError
 
 from dogbot.limits import MAX_TRIALS
-from dogbot.maze.generate import DEFAULT_CELL, DEFAULT_FILLET, DEFAULT_GOAL_RADIUS, MazeParameters, generate
+from dogbot.maze.generate import DEFAULT_CELL, DEFAULT_FILLET, DEFAULT_GOAL_RADIUS, MazeParameters, generate, layout
 from dogbot.maze.loader import check_maze
 from dogbot.maze.model import Maze
 from dogbot.validation import Schema, describe
@@ -80,6 +89,7 @@ class MazeFamily(Schema):
     train: SeedRange
     test: SeedRange
     per_generation: int = Field(4, ge=1, le=100)
+    test_share: float = Field(0.25, gt=0, lt=1)  # of the layouts, set aside for testing by a hash of each
     solvable: SolvableSpec | None = None
     drawn: list[Seed] = []
 
@@ -125,9 +135,27 @@ class MazeFamily(Schema):
         """Maze ``seed`` of this family, checked as the loader checks a file."""
         return checked_maze(self.parameters(seed))
 
+    def layout_key(self, seed: int) -> str:
+        """What makes maze ``seed`` the maze it is (grid, passages, start, heading, goal), as a hash:
+        many seeds give one layout (a 3 x 3 grid has a few dozen), and the key tells them apart."""
+        return _layout_key(self.parameters(seed))
+
+    def split_of(self, seed: int) -> str:
+        """"test" or "train": the split maze ``seed``'s layout belongs to, by its hash alone, so that
+        no layout is in both, whichever seeds reach it (the seed ranges only order the draws)."""
+        return "test" if int(self.layout_key(seed)[:16], 16) < self.test_share * 2**64 else "train"
+
     def describe(self) -> str:
         span = lambda pair: str(pair[0]) if pair[0] == pair[1] else f"{pair[0]}-{pair[1]}"  # noqa: E731
         return f"generated perfect mazes, {span(self.cols)} x {span(self.rows)} cells of {self.cell:g} cm"
+
+
+@lru_cache(maxsize=65536)
+def _layout_key(parameters: MazeParameters) -> str:
+    plan = layout(parameters.seed, parameters.cols, parameters.rows)
+    passages = sorted(sorted(pair) for pair in plan.passages)
+    text = json.dumps([plan.cols, plan.rows, passages, plan.start, plan.heading, plan.goal])
+    return hashlib.sha256(text.encode()).hexdigest()
 
 
 @lru_cache(maxsize=512)

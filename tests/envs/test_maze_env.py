@@ -15,6 +15,7 @@ from gymnasium.utils.env_checker import check_env  # noqa: E402
 import dogbot.envs  # noqa: E402,F401  (registers dogbot/Maze-v0)
 from dogbot.envs import ENV_ID, MazeEnv, experiment_for  # noqa: E402
 from dogbot.errors import ConfigError  # noqa: E402
+from dogbot.maze.family import MazeFamily  # noqa: E402
 from dogbot.vocabulary import ACTIONS  # noqa: E402
 
 
@@ -168,7 +169,7 @@ def test_mazes_and_configs_by_name_or_path(tmp_path):
 
 # -- maze families: every reset draws a maze -----------------------------------
 
-SMALL_FAMILY = {"cols": 3, "rows": [3, 4], "train": [0, 9], "test": [10, 19]}  # no solvable filter: fast draws
+SMALL_FAMILY = {"cols": 3, "rows": [3, 4], "train": [0, 99], "test": [100, 199]}  # no solvable filter: fast draws
 
 
 def family_config(maze=None, **episode):
@@ -215,11 +216,18 @@ def test_train_and_test_splits_draw_from_their_own_ranges():
         env = MazeEnv(maze=SMALL_FAMILY, split=split)
         env.reset(seed=0)
         draws[split] = {env.reset()[1]["maze_seed"] for _ in range(30)}  # unseeded: the stream goes on
-    assert draws["train"] <= set(range(0, 10)) and len(draws["train"]) > 5
-    assert draws["test"] <= set(range(10, 20)) and len(draws["test"]) > 5
+    family = MazeFamily.model_validate(SMALL_FAMILY)
+    assert draws["train"] <= set(range(0, 100)) and len(draws["train"]) > 5
+    assert draws["test"] <= set(range(100, 200)) and len(draws["test"]) > 5
+    assert all(family.split_of(s) == split for split in draws for s in draws[split])  # by layout, not only range
+    assert not {family.layout_key(s) for s in draws["train"]} & {family.layout_key(s) for s in draws["test"]}
     with pytest.raises(ValueError, match="not a maze the family keeps in its test range"):
         MazeEnv(maze=SMALL_FAMILY, split="test").reset(options={"maze_seed": 3})
-    assert MazeEnv(maze=SMALL_FAMILY, split="test").reset(options={"maze_seed": 13})[1]["maze_seed"] == 13
+    train_layout = next(s for s in range(100, 200) if family.split_of(s) == "train")
+    with pytest.raises(ValueError, match="with a test layout"):  # in the range, but a training layout
+        MazeEnv(maze=SMALL_FAMILY, split="test").reset(options={"maze_seed": train_layout})
+    test_layout = next(s for s in range(100, 200) if family.split_of(s) == "test")
+    assert MazeEnv(maze=SMALL_FAMILY, split="test").reset(options={"maze_seed": test_layout})[1]["maze_seed"] == test_layout
     with pytest.raises(ValueError, match="split='test' needs a maze family"):
         MazeEnv(maze="maze1", split="test")
 

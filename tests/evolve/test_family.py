@@ -70,8 +70,32 @@ def test_draws_come_from_their_ranges_and_depend_on_seed_and_generation_only(tmp
     other_gp = config.model_copy(update={"gp": config.gp.model_copy(update={"offspring": 30})})
     assert generation_seeds(other_gp, 0) == first  # nothing but the run seed and the generation
     assert generation_seeds(config.model_copy(update={"seed": 5}), 0) != first
-    assert held_out_seeds(config, 3) == [10000, 10001, 10002]  # no filter: the test range in order
-    assert held_out_seeds(config, 2, skip=3) == [10003, 10004]  # after the mazes a gate chose on
+    # No filter: the test range in order, its test layouts only, each layout once.
+    family, expected, layouts = config.family, [], set()
+    for seed in range(10000, 20000):
+        if family.split_of(seed) == "test" and family.layout_key(seed) not in layouts:
+            expected.append(seed)
+            layouts.add(family.layout_key(seed))
+        if len(expected) == 5:
+            break
+    assert held_out_seeds(config, 3) == expected[:3]
+    assert held_out_seeds(config, 2, skip=3) == expected[3:]  # after the mazes a gate chose on
+
+
+def test_no_layout_is_both_trained_on_and_tested_on(tmp_path):
+    """Seeds in disjoint ranges are not enough: a 3 x 3 grid has a few dozen layouts, so the train
+    range holds every test layout many times. The split goes by layout, and no test maze repeats."""
+    config = load_config(family_config(tmp_path))
+    family = config.family
+    trained = {family.layout_key(s) for g in range(60) for s in generation_seeds(config, g)}
+    tested = [family.layout_key(s) for s in held_out_seeds(config, 40)]
+    assert len(set(tested)) == 40 and not trained & set(tested)
+    assert all(family.split_of(s) == "train" for g in range(60) for s in generation_seeds(config, g))
+    # Under the seed ranges alone a test layout would come back in training: the split is what keeps it out.
+    three = [s for s in range(10000) if family.parameters(s).cols == 3]
+    test_layouts = {family.layout_key(s) for s in held_out_seeds(config, 40)}
+    assert any(family.layout_key(s) in test_layouts for s in three)
+    assert family.model_copy(update={"test_share": 0.5}).split_of(0) in ("train", "test")
 
 
 def test_every_program_of_a_generation_meets_the_same_mazes(tmp_path):
@@ -97,7 +121,7 @@ def test_a_family_run_is_the_same_for_1_and_2_workers_and_its_records_replay(tmp
     assert record["maze"]["seeds"] == record["config"]["maze"]["drawn"] and len(record["maze"]["seeds"]) == 2
     family = record["validation"]["family"]
     assert family["mazes"] == 3 and [m["name"] for m in record["validation"]["mazes"]] == [
-        load_config(path).family.maze(s).name for s in (10000, 10001, 10002)]
+        load_config(path).family.maze(s).name for s in held_out_seeds(load_config(path), 3)]
     replayed = CliRunner().invoke(main, ["replay", str(tmp_path / "one" / "best.json")])
     assert replayed.exit_code == 0, replayed.output
     assert "reproduces the stored episode fitness" in replayed.output
@@ -159,6 +183,15 @@ def test_a_family_program_validates_in_the_mazes_given_and_not_in_test_mazes_tha
         validate_command(best, family=str(other), trials=2)
     assert str(caught.value) == (f"{other}: maze.test: test seeds 0-99 overlap the seeds 0-9999 the program was "
                                  "trained on (the same generator, so the same mazes): they are not unseen")
+    # One whose seeds do not overlap, but which splits the layouts otherwise: some of its test layouts are
+    # ones the program's family trains on.
+    resplit = tmp_path / "resplit"
+    resplit.mkdir()
+    other = family_config(resplit, maze={**FAMILY, "train": [20000, 29999], "test": [30000, 39999], "test_share": 0.5})
+    with pytest.raises(ConfigError) as caught:
+        validate_command(best, family=str(other), trials=2)
+    assert str(caught.value) == (f"{other}: maze.test_share: 0.5 splits the layouts otherwise than the 0.25 the "
+                                 "program was trained with: some of these test layouts may be ones it trained on")
 
 
 def test_validate_family_takes_a_family_config_for_a_file_maze_program(tmp_path, small_config):
@@ -166,8 +199,8 @@ def test_validate_family_takes_a_family_config_for_a_file_maze_program(tmp_path,
     lines = []
     result = validate_command(str(tmp_path / "maze1" / "best.json"), family=str(family_config(tmp_path)), trials=2,
                               test_mazes=2, echo=lines.append)
-    assert [m.name for m in result.mazes] == [load_config(family_config(tmp_path)).family.maze(s).name
-                                              for s in (10000, 10001)]
+    config = load_config(family_config(tmp_path))
+    assert [m.name for m in result.mazes] == [config.family.maze(s).name for s in held_out_seeds(config, 2)]
     later = validate_command(str(tmp_path / "maze1" / "best.json"), family=str(family_config(tmp_path)), trials=2,
                              test_mazes=1, skip_mazes=1, echo=lines.append)
     assert [m.name for m in later.mazes] == [result.mazes[1].name]
@@ -182,9 +215,14 @@ def test_solvable_filter_keeps_what_a_reference_program_solves(tmp_path):
     path = family_config(tmp_path, maze={**FAMILY, "solvable": {"programs": ["wall_follower"], "trials": 2, "min_rate": 0.5}},
                          episode={"max_steps": 400, "steps_per_metre": 80})
     config = load_config(path)
-    verdicts = [probe(config, seed) for seed in range(10000, 10008)]
+    family, candidates, layouts = config.family, [], set()
+    for seed in range(10000, 20000):  # the test layouts in order, each once, as the test mazes go
+        if len(candidates) < 8 and family.split_of(seed) == "test" and family.layout_key(seed) not in layouts:
+            candidates.append(seed)
+            layouts.add(family.layout_key(seed))
+    verdicts = [probe(config, seed) for seed in candidates]
     assert all(v.kept == (v.rates["wall_follower"] >= 0.5) for v in verdicts)
-    assert any(v.kept for v in verdicts)
+    assert sum(v.kept for v in verdicts) >= 3
     chosen = held_out_seeds(config, 3)
     assert chosen == [v.seed for v in verdicts if v.kept][:3]
     assert all(kept(config, s) for s in generation_seeds(config, 0))
