@@ -14,9 +14,12 @@ numbered as in the paper's figure 1:
     TS4 (5)  left bumper bar
 
 Each sensor is a thin segment (x1, y1, x2, y2, radius). Bumper bars sit just
-outside the hull, so they touch a wall exactly when the hull does; they stop
-short of the corners so that a wall met head-on does not also fire the side
-bars.
+outside the hull, so a wall that meets a side of the hull touches its bar first;
+they stop 2 cm short of the corners so that a wall met head-on does not also
+fire the side bars. So a corner of the hull is blind: a wall's face or end met
+there, within 2 cm of the corner, touches the hull with no sensor reading (in
+about 5 % of the steps where the hull touches a wall, random programs in the
+U-turn maze 1; the hull still stops the robot). The real robot's bars have ends too.
 """
 
 from __future__ import annotations
