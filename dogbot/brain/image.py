@@ -38,6 +38,10 @@ def firmware_paths(images_dir: Path | None = None) -> tuple[Path, Path]:
     return folder / "brain.s19", folder / "brain.sym"
 
 
+FIRMWARE_SYMBOLS = ("data", "reading", "TURNS")
+"""What the image builder reads from brain.sym."""
+
+
 @dataclass(frozen=True)
 class Firmware:
     image: bincopy.BinFile
@@ -50,7 +54,16 @@ class Firmware:
             symbols = build.read_symbols(sym.read_text())
         except OSError as error:
             raise ConfigError(f"cannot read the symbols: {error.strerror}", source=sym) from None
-        return cls(images.load(s19), symbols)
+        image = images.load(s19)
+        missing = [name for name in FIRMWARE_SYMBOLS if name not in symbols]
+        if missing:
+            raise ConfigError(f"no symbol {', '.join(missing)}: not brain.s19's symbols", source=sym)
+        # The program is placed at ``data``, right after the firmware: a stale .sym would leave a gap
+        # or write over the firmware's end, with no error.
+        if image.maximum_address != symbols["data"]:
+            raise ConfigError(f"data is ${symbols['data']:04X} but {s19.name} ends at ${image.maximum_address or 0:04X}: "
+                              "the symbols are not this image's (python -m dogbot.flash.build rebuilds both)", source=sym)
+        return cls(image, symbols)
 
     @property
     def data(self) -> int:

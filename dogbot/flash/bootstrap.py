@@ -107,7 +107,8 @@ class Talker:
         if not head:
             raise LinkError(f"no reply to the frame for ${address:04X}")
         if head[0] == p.REPLY_BAD_FRAME:
-            raise LinkError(f"the talker refused the frame for ${address:04X} (bad checksum)")
+            raise LinkError(f"the talker refused the frame for ${address:04X} (a bad checksum, or an address "
+                            "outside the EEPROM and CONFIG)")
         reply = head + self._read_exact(length + 4, self.char_time(length + 8) + 0.5)
         expect = bytes([cmd | 0x20, address >> 8, address & 0xFF, length])
         if len(reply) != length + 5 or reply[:4] != expect or sum(reply) & 0xFF:

@@ -118,3 +118,24 @@ def test_brain_sim_without_the_emulator_is_one_line(monkeypatch: pytest.MonkeyPa
     monkeypatch.setitem(sys.modules, "m68hc11", None)  # as if not installed
     with pytest.raises(ConfigError, match=r"^--port brain-sim needs the emulator .*pip install 'dogbot\[emulator\]'$"):
         importlib.import_module("dogbot.brain.emulator")
+
+
+def test_a_stale_symbol_file_is_refused_not_built_with_a_gap(tmp_path: Path) -> None:
+    # The program goes at the symbol ``data``: a .sym from another build moved it and left a gap
+    # (or would have written over the firmware's end), and the image was built without a word.
+    import shutil
+
+    from dogbot.flash import build
+
+    for name in ("brain.s19", "brain.sym"):
+        shutil.copy(build.SHIPPED_DIR / name, tmp_path / name)
+    assert Firmware.load(tmp_path).data == Firmware.load().data
+    sym = tmp_path / "brain.sym"
+    data = Firmware.load().data
+    sym.write_text(sym.read_text().replace(f"{data:08x} ", f"{data + 6:08x} "))
+    with pytest.raises(ConfigError, match=rf"^{sym}: data is \$[0-9A-F]{{4}} but brain.s19 ends at \$[0-9A-F]{{4}}: "):
+        Firmware.load(tmp_path)
+    sym.write_text("\n".join(line for line in (build.SHIPPED_DIR / "brain.sym").read_text().splitlines()
+                             if not line.endswith(" TURNS")))
+    with pytest.raises(ConfigError, match="no symbol TURNS"):
+        Firmware.load(tmp_path)
