@@ -145,10 +145,6 @@ class GPConfig(Schema):
             raise ValueError(f"init_depth: max {self.init_depth[1]} exceeds max_depth {self.max_depth}")
         if self.elite > self.parents:
             raise ValueError(f"elite: {self.elite} exceeds parents {self.parents}")
-        # The kept programs are at most a generation's: the population at first, then the offspring.
-        for key in ("population", "offspring"):
-            if self.elite > getattr(self, key):
-                raise ValueError(f"elite: {self.elite} exceeds {key} {getattr(self, key)} (the elite is drawn from those kept)")
         return self
 
 
@@ -202,15 +198,7 @@ class EvaluationConfig(Schema):
     backend: Literal["local", "dask"] = "local"
     address: str | None = None  # the Dask scheduler, e.g. tcp://10.0.0.5:8786
     workers: int | None = Field(None, ge=1, le=MAX_WORKERS)
-    cache: bool = True  # kept so that older run folders load; only true is offered
-
-    @field_validator("cache")
-    @classmethod
-    def _cache_on(cls, value: bool) -> bool:
-        if not value:
-            raise ValueError("false is not offered: identical programs share their episodes, with the same results "
-                             "as evaluating each copy (log.csv's cache_hits counts the episodes saved)")
-        return value
+    cache: bool = True  # a new run refuses false (dogbot.evolve.run); older run folders with it still load
 
     @model_validator(mode="after")
     def _address_for_dask(self) -> "EvaluationConfig":
@@ -508,4 +496,6 @@ def parse_settings(settings: Sequence[str]) -> dict[str, Any]:
         except yaml.YAMLError as error:
             problem = getattr(error, "problem", None) or "not a YAML value"
             raise UsageError(f"{value!r}: {problem}", source="--set", key=key.strip()) from None
-    return parsed
+    # Files made absolute here, where the user typed them: a sweep stores these settings and its
+    # Dask workers, in other working directories, read them again.
+    return _from_working_directory(parsed)

@@ -171,6 +171,9 @@ def test_a_maze_set_on_the_command_line_is_a_path_from_the_working_directory(tmp
     # user types is relative to where they typed it, and a missing one blames --set, not the config.
     (tmp_path / "mine.yaml").write_bytes((REPO / "mazes" / "maze2.yaml").read_bytes())
     monkeypatch.chdir(tmp_path)
+    from dogbot.config import parse_settings
+    # Absolute as soon as it is read: a sweep stores it, and its Dask workers read it elsewhere.
+    assert parse_settings(["maze=mine.yaml"]) == {"maze": str(tmp_path / "mine.yaml")}
     assert invoke("evolve", "maze1", "--set", "maze=mine.yaml", "--out", "r", "-q", *QUICK).exit_code == 0
     stored = yaml.safe_load((tmp_path / "r" / "config.yaml").read_text())
     assert stored["maze_sha256"] == json.loads((tmp_path / "r" / "best.json").read_text())["config"]["maze_sha256"]
@@ -186,3 +189,22 @@ def test_a_maze_set_on_the_command_line_is_a_path_from_the_working_directory(tmp
     one_line(invoke("evolve", "maze1", "--set", f"maze={tmp_path / 'gone.yaml'}", "--out", "r3", *QUICK), 1,
              f"Error: --set: maze: {tmp_path / 'gone.yaml'}: no such maze file")
     assert not (tmp_path / "r3").exists()
+
+
+def test_an_elite_larger_than_a_generation_or_a_dead_cache_setting_is_refused_before_a_run(tmp_path: Path) -> None:
+    # Accepted before, then a traceback after generation 0 (breeding draws the elite from those kept);
+    # cache: false did nothing. A baseline shares the schema but not the breeding, so only evolve refuses.
+    one_line(invoke("evolve", "maze1", "--out", tmp_path / "r", "--set", "gp.population=8"), 1,
+             "Error: --set: gp.elite: 10 exceeds gp.population (8): the elite is drawn from those kept")
+    config = tmp_path / "small.yaml"
+    config.write_text(f"maze: {MAZE1}\ngp: {{offspring: 5}}\nevaluation: {{cache: false}}\n")
+    one_line(invoke("evolve", config, "--out", tmp_path / "r"), 1,
+             f"Error: {config}: gp.elite: 10 exceeds gp.offspring (5): the elite is drawn from those kept")
+    config.write_text(f"maze: {MAZE1}\nevaluation: {{cache: false}}\n")
+    result = invoke("evolve", config, "--out", tmp_path / "r")
+    assert result.exit_code == 1 and result.output.startswith(f"Error: {config}: evaluation.cache: false is not offered")
+    assert not (tmp_path / "r").exists()
+    pytest.importorskip("gymnasium", reason="the gym extra is not installed (pip install 'dogbot[gym]')")
+    tables = invoke("baseline", "random", "maze1", "--episodes", "21", "--out", tmp_path / "b", "-q",
+                    "--set", "gp.population=7", "--set", "evolution.validation.trials=5")
+    assert tables.exit_code == 0, tables.output  # rounds of 7 random tables: no elite involved

@@ -28,11 +28,6 @@ def write(tmp_path, text):
         ("gp: {typing: sloppy}\n", "gp.typing", "must be 'strict' or 'loose', got a string ('sloppy')"),
         ("episode: {max_steps: 1.5}\n", "episode.max_steps", "expected an integer"),
         ("gp: {init_depth: [2, 4, 6]}\n", "gp.init_depth", "List should have at most 2 items"),
-        # Accepted before, then a traceback after generation 0: breeding draws the elite from those kept.
-        ("gp: {population: 8}\n", "gp", "elite: 10 exceeds population 8"),
-        ("gp: {offspring: 5}\n", "gp", "elite: 10 exceeds offspring 5"),
-        # It did nothing: identical programs always share their episodes.
-        ("evaluation: {cache: false}\n", "evaluation.cache", "false is not offered"),
     ],
 )
 def test_config_errors_name_the_key(tmp_path, text, key, message):

@@ -124,7 +124,8 @@ class MazeEnv(gym.Env[np.ndarray, int]):
     "generalist", or ``maze=`` a family) has no maze of its own: every reset
     draws one, uniformly from the family's ``maze.train`` seeds (``split="test"``:
     its ``maze.test`` seeds, which evolution never trains on), keeping only the
-    layouts the family keeps (its ``solvable`` filter), by evolution's own draw
+    layouts the family keeps (its ``solvable`` filter) of the split's own layouts (a family
+    splits train and test by layout), by evolution's own draw
     (``dogbot.evolve.family.draw_seeds``). The draw comes from the environment's
     generator, before the noise seed: ``reset(seed=s)`` gives the same maze and
     the same noise every time, the episode ``Experiment.run`` runs in that maze

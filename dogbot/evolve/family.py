@@ -117,8 +117,14 @@ def kept(config: ExperimentConfig, seed: int) -> bool:
 
 
 def _give_up(config: ExperimentConfig, found: int, wanted: int, tried: int, key: str) -> ConfigError:
-    return ConfigError(f"the family keeps only {found} of {tried} layouts tried, {wanted} are needed: "
-                       "widen the range or relax maze.solvable", key=key)
+    family = _family(config)
+    fixes = ["widen the range"] if family.test_share is None else ["use larger grids (few layouts are small ones)",
+                                                                   "change maze.test_share"]
+    if family.solvable is not None:
+        fixes.append("relax maze.solvable")
+    kind = "mazes" if family.test_share is None else f"distinct {key.rsplit('.', 1)[-1]} layouts"
+    return ConfigError(f"the family gives only {found} {kind} in {tried} seeds tried, {wanted} are needed: "
+                       + ", or ".join(fixes), key=key)
 
 
 def in_split(config: ExperimentConfig, seed: int, split: str) -> bool:
@@ -140,14 +146,15 @@ def draw_seeds(config: ExperimentConfig, rng: np.random.Generator, count: int, s
             raise _give_up(config, len(chosen), count, tried, f"maze.{split}")
         seed = int(rng.integers(first, last, endpoint=True))
         tried += 1
-        if family.layout_key(seed) not in layouts and in_split(config, seed, split):
+        once = family.layout_once(seed)
+        if seed not in chosen and (once is None or once not in layouts) and in_split(config, seed, split):
             chosen.append(seed)
-            layouts.add(family.layout_key(seed))
+            layouts.add(once or "")
     return chosen
 
 
 def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
-    """The training mazes of ``generation``: distinct seeds of maze.train, in draw order."""
+    """The training mazes of ``generation``: seeds of maze.train with distinct training layouts, in draw order."""
     rng = np.random.default_rng(np.random.SeedSequence([config.seed, MAZE_STREAM, generation]))
     return draw_seeds(config, rng, _family(config).per_generation)
 
@@ -165,9 +172,10 @@ def held_out_seeds(config: ExperimentConfig, count: int, skip: int = 0) -> list[
     while len(chosen) < wanted:
         if seed > last or seed - first >= DRAWS_PER_MAZE * wanted:
             raise _give_up(config, len(chosen), wanted, seed - first, "maze.test")
-        if family.layout_key(seed) not in layouts and in_split(config, seed, "test"):
+        once = family.layout_once(seed)
+        if (once is None or once not in layouts) and in_split(config, seed, "test"):
             chosen.append(seed)
-            layouts.add(family.layout_key(seed))
+            layouts.add(once or "")
         seed += 1
     return chosen[skip:]
 

@@ -77,6 +77,7 @@ def prepare(
     flags = {key: value for key, value in (("seed", seed), ("evolution.generations", generations)) if value is not None}
     config = load_config(config_file, overrides, flags)
     _check_seed_sources(config, config_file)
+    _check_new_run(config, config_file, set(overrides or ()))
     experiment = run_experiment(config, str(config_file))
     # Everything that can fail on bad input happens before the folder exists.
     state = Evolution(experiment, LocalPool(experiment, 1)).initial_state()
@@ -96,6 +97,24 @@ def prepare(
     else:
         experiment.score = fitness
     return RunHandle(folder, stored, experiment, state, new=True)
+
+
+def _check_new_run(config: ExperimentConfig, source: Path, given: set[str]) -> None:
+    """Settings a new evolution run cannot work with (a baseline shares the schema, not these);
+    ``given``: the keys set with --set, which is blamed for them."""
+    def blame(*keys: str) -> str | Path:
+        return "--set" if given & set(keys) else source
+
+    gp = config.gp
+    if config.selection.method != "random":  # random search breeds nothing
+        for key in ("population", "offspring"):  # the kept programs: the population at first, then the offspring
+            if gp.elite > getattr(gp, key):
+                raise ConfigError(f"{gp.elite} exceeds gp.{key} ({getattr(gp, key)}): the elite is drawn from those kept",
+                                  source=blame("gp.elite", f"gp.{key}"), key="gp.elite")
+    if not config.evaluation.cache:
+        raise ConfigError("false is not offered: identical programs share their episodes, with the same results as "
+                          "evaluating each copy (log.csv's cache_hits counts the episodes saved)",
+                          source=blame("evaluation.cache"), key="evaluation.cache")
 
 
 def fitness_name(fitness: FitnessFunction) -> str:

@@ -39,10 +39,15 @@ def family_config(record_config: ExperimentConfig, family_file: str | None) -> E
         if first <= high and low <= last:
             raise ConfigError(f"test seeds {first}-{last} overlap the seeds {low}-{high} the program was trained on "
                               "(the same generator, so the same mazes): they are not unseen", source=path, key="maze.test")
-        if source.family.test_share != trained.test_share:
-            raise ConfigError(f"{source.family.test_share:g} splits the layouts otherwise than the "
-                              f"{trained.test_share:g} the program was trained with: some of these test layouts "
-                              "may be ones it trained on", source=path, key="maze.test_share")
+        # A smaller share's test layouts are some of the larger's (a layout is a test one when its hash is below
+        # the share), so they are still unseen; a larger share, or the seed split, may hold trained layouts.
+        share, trained_share = source.family.test_share, trained.test_share
+        if share is None or trained_share is None or share > trained_share:
+            def named(value: float | None) -> str:
+                return "the seed split" if value is None else f"{value:g}"
+            raise ConfigError(f"{named(share)} splits the layouts otherwise than the {named(trained_share)} the program "
+                              "was trained with: some of these test layouts may be ones it trained on",
+                              source=path, key="maze.test_share")
     evolution = record_config.evolution.model_copy(update={"validation": source.evolution.validation})
     return record_config.model_copy(update={"maze": source.maze.model_copy(update={"drawn": []}),
                                             "maze_sha256": None, "episode": source.episode, "evolution": evolution})

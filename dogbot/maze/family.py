@@ -89,9 +89,20 @@ class MazeFamily(Schema):
     train: SeedRange
     test: SeedRange
     per_generation: int = Field(4, ge=1, le=100)
-    test_share: float = Field(0.25, gt=0, lt=1)  # of the layouts, set aside for testing by a hash of each
+    test_share: float | None = Field(0.25, gt=0, lt=1)  # of the layouts, set aside for testing by a hash of each
+    # (null: the seed ranges alone split, as before the split by layout; runs stored then keep it)
     solvable: SolvableSpec | None = None
     drawn: list[Seed] = []
+
+    @model_validator(mode="before")
+    @classmethod
+    def _stored_before_the_layout_split(cls, data: Any) -> Any:
+        # dogbot writes ``drawn`` into every family it stores (run folders, records); one without
+        # ``test_share`` was stored under the seed split, and keeps it: its run resumes, reports and
+        # validates as it was made, and is not grouped with runs of the split by layout.
+        if isinstance(data, dict) and "drawn" in data and "test_share" not in data:
+            return {**data, "test_share": None}
+        return data
 
     @field_validator("cols", "rows", "train", "test")
     @classmethod
@@ -142,8 +153,15 @@ class MazeFamily(Schema):
 
     def split_of(self, seed: int) -> str:
         """"test" or "train": the split maze ``seed``'s layout belongs to, by its hash alone, so that
-        no layout is in both, whichever seeds reach it (the seed ranges only order the draws)."""
+        no layout is in both, whichever seeds reach it (the seed ranges only order the draws).
+        Under the seed split (``test_share`` null) the seed's range says."""
+        if self.test_share is None:
+            return "test" if self.test[0] <= seed <= self.test[1] else "train"
         return "test" if int(self.layout_key(seed)[:16], 16) < self.test_share * 2**64 else "train"
+
+    def layout_once(self, seed: int) -> str | None:
+        """The key a draw takes each layout once by (None under the seed split, which did not)."""
+        return None if self.test_share is None else self.layout_key(seed)
 
     def describe(self) -> str:
         span = lambda pair: str(pair[0]) if pair[0] == pair[1] else f"{pair[0]}-{pair[1]}"  # noqa: E731

@@ -160,11 +160,11 @@ def table_cells(row: Row, budget: int | None = None) -> list[str]:
              effort, _number(row.median_best), robust, median_rate, row.search, share, episode_effort, f"{row.budget:,}"]
     if budget is not None:
         within = dash
-        if row.within is not None and row.judged:
-            low, high = wilson_interval(row.within, row.judged)
-            within = f"{row.within}/{row.judged} ({low:.0%}–{high:.0%})"
-            if row.judged < row.runs:
-                within += f"; {count(row.runs - row.judged, 'run')} stopped sooner unsolved"
+        if row.within is not None and row.runs:
+            low, high = wilson_interval(row.within, row.runs)
+            within = f"{row.within}/{row.runs} ({low:.0%}–{high:.0%})"
+            if row.ended_sooner:
+                within += f"; {row.ended_sooner} unsolved ended with fewer episodes"
         cells.append(within)
     return cells
 
@@ -232,9 +232,9 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
               "E in episodes: Koza's measure with time counted in episodes, min over e of e·R(z), P(e) the share "
               "of runs solved within e episodes: the same for every method. Episode budget: what a run could "
               "spend (evolution: (population + generations·offspring)·trials·mazes per trial, without its stop, "
-              "cache or goal trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many, and of their runs those "
-                                  "solved within it or that ran that many (a run that reached its generation limit sooner, "
-                                  "since cache hits cost no episodes, is not judged there)." if budget else "."), ""]
+              "cache or goal trials)" + (f"; solved within {budget:,} episodes: only for groups allowed that many; an unsolved run is a "
+                                  "failure there, also one that reached its generation limit with fewer episodes (cache "
+                                  "hits cost none), and how many did is said." if budget else "."), ""]
     if held:
         lines += held_out_lines(held)
     for group, row in zip(groups, rows):

@@ -74,7 +74,7 @@ class Row:
     episode_effort: EpisodeEffort = EpisodeEffort(math.inf, None, None)  # Koza's E in episodes, every method
     budget: int = 0  # episodes a run could spend (evolution: nominal, without stop, cache or goal trials)
     within: int | None = None  # runs solved within the report's --budget episodes (None: not asked, or not allowed them)
-    judged: int | None = None  # runs judged at that budget: solved within it, or ran at least that many episodes
+    ended_sooner: int | None = None  # of the others, unsolved runs that ended with fewer episodes (still failures there)
 
     def to_csv(self) -> dict[str, Any]:
         effort = self.effort
@@ -92,7 +92,7 @@ class Row:
             "search": self.search, "median_test_maze_share": self.median_maze_share,
             "effort_episodes_z99": None if math.isinf(self.episode_effort.episodes) else int(self.episode_effort.episodes),
             "effort_episodes_at": self.episode_effort.at, "effort_episodes_runs": self.episode_effort.runs_needed,
-            "episode_budget": self.budget, "solved_within_budget": self.within, "judged_at_budget": self.judged,
+            "episode_budget": self.budget, "solved_within_budget": self.within, "unsolved_ended_sooner": self.ended_sooner,
         }
 
 
@@ -196,14 +196,15 @@ def summarise(group: Group, z: float = 0.99, budget: int | None = None) -> Row:
 
 
 def _within(runs: Sequence[RunRecord], allowed: int, budget: int | None) -> dict[str, int | None]:
-    """Runs solved within ``budget`` episodes, of those that can be judged there: a group allowed
-    fewer episodes has no figure, and a run that stopped sooner unsolved (evolution's generation
-    limit, reached with fewer episodes since cache hits cost none) is not a failure at ``budget``."""
+    """Runs solved within ``budget`` episodes (a group allowed fewer has no figure). A run that
+    ended unsolved is a failure there, also one that ended with fewer episodes (evolution's
+    generation limit, reached sooner since cache hits cost none): leaving those out would count
+    only the runs that succeeded. How many ended so is kept, for the reader."""
     if budget is None or allowed < budget:
-        return {"within": None, "judged": None}
-    within = [r for r in runs if r.solved_episodes is not None and r.solved_episodes <= budget]
-    judged = len(within) + sum(1 for r in runs if r not in within and r.episodes >= budget)
-    return {"within": len(within), "judged": judged}
+        return {"within": None, "ended_sooner": None}
+    within = sum(1 for r in runs if r.solved_episodes is not None and r.solved_episodes <= budget)
+    sooner = sum(1 for r in runs if r.solved_generation is None and r.episodes < budget)
+    return {"within": within, "ended_sooner": sooner}
 
 
 def success_curve(group: Group) -> list[float]:

@@ -11,7 +11,7 @@ from click.testing import CliRunner
 
 from dogbot.baseline.run import nominal_budget
 from dogbot.cli import main
-from dogbot.config import load_config
+from dogbot.config import parse_config, load_config
 from dogbot.errors import ConfigError, UsageError
 from dogbot.evolve.family import generation_seeds, kept, probe, held_out_seeds
 from dogbot.evolve.loop import Evolution
@@ -95,7 +95,35 @@ def test_no_layout_is_both_trained_on_and_tested_on(tmp_path):
     three = [s for s in range(10000) if family.parameters(s).cols == 3]
     test_layouts = {family.layout_key(s) for s in held_out_seeds(config, 40)}
     assert any(family.layout_key(s) in test_layouts for s in three)
-    assert family.model_copy(update={"test_share": 0.5}).split_of(0) in ("train", "test")
+    # A smaller share's test layouts are some of the larger's: still none trained on.
+    smaller = family.model_copy(update={"test_share": 0.1})
+    assert all(family.split_of(s) == "test" for s in range(10000, 10400) if smaller.split_of(s) == "test")
+
+
+def test_a_family_stored_before_the_layout_split_keeps_the_seed_split(tmp_path):
+    """A run folder's (or record's) family without test_share was made under the seed split: it
+    resumes and validates with those draws, and is not grouped with runs of the new split."""
+    config = load_config(family_config(tmp_path))
+    stored = config.to_dict()
+    stored["maze"].pop("test_share")  # as dogbot wrote it before the split by layout (with its drawn)
+    old = parse_config(stored, "config.yaml")
+    assert old.family.test_share is None and config.family.test_share == 0.25
+    assert held_out_seeds(old, 3) == [10000, 10001, 10002]  # the test range in order, as those runs had it
+    assert all(0 <= s <= 9999 for g in range(5) for s in generation_seeds(old, g))
+    assert generation_seeds(old, 0) != generation_seeds(config, 0) or held_out_seeds(old, 3) != held_out_seeds(config, 3)
+    written = dict(stored["maze"])
+    written.pop("drawn")  # a family a user writes has no drawn: the new split
+    assert parse_config({**stored, "maze": written}, "config.yaml").family.test_share == 0.25
+
+
+def test_too_few_distinct_layouts_says_so(tmp_path):
+    tiny = {"cols": 2, "rows": 2, "train": [0, 9999], "test": [10000, 19999], "per_generation": 2}
+    config = load_config(family_config(tmp_path, maze=tiny, evolution={"validation": {"trials": 3, "mazes": 20}}))
+    with pytest.raises(ConfigError) as caught:
+        held_out_seeds(config, 20)
+    assert caught.value.key == "maze.test" and caught.value.message.startswith("the family gives only ")
+    assert "distinct test layouts in 4000 seeds tried, 20 are needed: use larger grids" in caught.value.message
+    assert "solvable" not in caught.value.message  # no filter to relax
 
 
 def test_every_program_of_a_generation_meets_the_same_mazes(tmp_path):

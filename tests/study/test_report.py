@@ -263,9 +263,10 @@ def test_a_run_folder_without_its_config_is_named_not_dropped(tmp_path):
     assert report_rows(out)["A"]["runs"] == "1" and "**1 unreadable run folder, left out:**" in out.read_text()
 
 
-def test_a_budget_judges_only_the_runs_that_were_allowed_it(tmp_path):
+def test_a_budget_counts_every_unsolved_run_as_a_failure_and_says_which_ended_sooner(tmp_path):
     """--budget B: a run that reached its generation limit unsolved with fewer than B episodes (cache
-    hits cost none) did not fail at B; a group allowed fewer than B episodes has no figure at all."""
+    hits cost none) is still a failure at B (leaving it out would count only the successes), and the
+    cell says how many ended so; a group allowed fewer than B episodes has no figure at all."""
     import dataclasses
 
     from dogbot.study.report import table_cells
@@ -279,11 +280,11 @@ def test_a_budget_judges_only_the_runs_that_were_allowed_it(tmp_path):
     group, = group_runs(records)
     assert records[0].episode_budget == 170  # every budget below is allowed
     row = summarise(group, budget=117)
-    assert (row.within, row.judged) == (1, 3)  # s0 within; s1 solved later and s2 unsolved, both after 120; s3 ran 6
+    assert (row.within, row.ended_sooner) == (1, 1)  # s0 within; s3 ended unsolved after 6
     row = summarise(group, budget=121)
-    assert (row.within, row.judged) == (2, 2)  # s2 and s3 stopped unsolved before 121: not failures there
-    assert table_cells(row, 121)[-1] == "2/2 (34%–100%); 2 runs stopped sooner unsolved"
+    assert (row.within, row.ended_sooner) == (2, 2)  # s2 (120) and s3 (6) ended unsolved before 121
+    assert table_cells(row, 121)[-1] == "2/4 (15%–85%); 2 unsolved ended with fewer episodes"
     assert table_cells(summarise(group), None)[5] == "118.5"  # the median of 117 and 120 keeps its half
     too_many = summarise(group, budget=10 * records[0].episode_budget)
-    assert (too_many.within, too_many.judged) == (None, None) and too_many.to_csv()["solved_within_budget"] is None
+    assert (too_many.within, too_many.ended_sooner) == (None, None) and too_many.to_csv()["solved_within_budget"] is None
     assert table_cells(too_many, 10 * records[0].episode_budget)[-1] == "—"
