@@ -71,10 +71,17 @@ def test_a_signal_mid_episode_stops_the_legs(best_json: Path, boards: Boards, mo
                                              signum: int) -> None:
     # A real signal, through the deferred-interrupt handler the replay installs: Ctrl-C, kill,
     # or the terminal closing. Unhandled, SIGTERM and SIGHUP would end Python with no finally.
+    # The tests may run under nohup, whose ignored SIGHUP a run keeps ignored (the next test):
+    # start from the default, as a run from a terminal does.
+    default = signal.signal(signum, signal.SIG_DFL) if signum != signal.SIGINT else None
     _hook(monkeypatch, 5, lambda: os.kill(os.getpid(), signum))
     lines: list[str] = []
-    with pytest.raises(Interrupted) as caught:
-        replay(str(best_json), port="sim", sim_speed=0, echo=lines.append)
+    try:
+        with pytest.raises(Interrupted) as caught:
+            replay(str(best_json), port="sim", sim_speed=0, echo=lines.append)
+    finally:
+        if default is not None:
+            signal.signal(signum, default)
     assert caught.value.exit_code == 130
     assert str(caught.value) == "interrupted on sim: all legs STOP (0x00 strobed), port released"
     (board,) = boards
