@@ -65,10 +65,6 @@ def deferred_interrupts() -> Iterator[None]:
             signal.signal(signum, handler)
 
 
-def _raise_now(signum: int, frame: FrameType | None) -> None:
-    raise KeyboardInterrupt
-
-
 @contextmanager
 def interruptible() -> Iterator[None]:
     """Inside ``deferred_interrupts()``: Ctrl-C, SIGTERM and SIGHUP raise at once (one already
@@ -78,7 +74,7 @@ def interruptible() -> Iterator[None]:
         yield
         return
     check_interrupt()
-    previous = {signum: signal.signal(signum, _raise_now) for signum in DEFERRED
+    previous = {signum: signal.signal(signum, signal.default_int_handler) for signum in DEFERRED  # raises KeyboardInterrupt
                 if signum == signal.SIGINT or signal.getsignal(signum) is _on_sigint}
     try:
         yield

@@ -196,11 +196,15 @@ def _records(path: Path, data: Any) -> list[tuple[str, dict[str, Any]]]:
     raise ConfigError(f"expected {PROGRAM_FORMAT!r} or {HALL_FORMAT!r}, got {fmt!r}", source=path, key="format")
 
 
-class ValidationBlock(pydantic.BaseModel):
-    """A record's validation (or held-out) block, as far as it is read back: the figures the
-    summaries and the report print; the rest is kept as written."""
+class ReadBack(pydantic.BaseModel):
+    """A part of a record dogbot wrote, checked as far as it is read back; the rest is kept as written."""
 
     model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+
+
+class ValidationBlock(ReadBack):
+    """A record's validation (or held-out) block: the figures the summaries and the report print."""
+
     trials: int = pydantic.Field(ge=1)
     successes: int = pydantic.Field(ge=0)
     rate: float = pydantic.Field(ge=0, le=1)

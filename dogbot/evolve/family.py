@@ -139,17 +139,16 @@ def draw_seeds(config: ExperimentConfig, rng: np.random.Generator, count: int, s
     family = _family(config)
     first, last = family.seeds(split)
     chosen: list[int] = []
-    layouts: set[str] = set()
+    taken: set[str] = set()
     tried = 0
     while len(chosen) < count:
         if tried >= DRAWS_PER_MAZE * count:
             raise _give_up(config, len(chosen), count, tried, f"maze.{split}")
         seed = int(rng.integers(first, last, endpoint=True))
         tried += 1
-        once = family.layout_once(seed)
-        if seed not in chosen and (once is None or once not in layouts) and in_split(config, seed, split):
+        if family.draw_key(seed) not in taken and in_split(config, seed, split):
             chosen.append(seed)
-            layouts.add(once or "")
+            taken.add(family.draw_key(seed))
     return chosen
 
 
@@ -167,15 +166,14 @@ def held_out_seeds(config: ExperimentConfig, count: int, skip: int = 0) -> list[
     first, last = family.test
     wanted = skip + count
     chosen: list[int] = []
-    layouts: set[str] = set()
+    taken: set[str] = set()
     seed = first
     while len(chosen) < wanted:
         if seed > last or seed - first >= DRAWS_PER_MAZE * wanted:
             raise _give_up(config, len(chosen), wanted, seed - first, "maze.test")
-        once = family.layout_once(seed)
-        if (once is None or once not in layouts) and in_split(config, seed, "test"):
+        if family.draw_key(seed) not in taken and in_split(config, seed, "test"):
             chosen.append(seed)
-            layouts.add(once or "")
+            taken.add(family.draw_key(seed))
         seed += 1
     return chosen[skip:]
 

@@ -21,7 +21,7 @@ import pydantic
 from dogbot.atomic import write_json
 from dogbot.config import ExperimentConfig
 from dogbot.errors import ConfigError, UsageError
-from dogbot.programfile import ValidationBlock
+from dogbot.programfile import ReadBack, ValidationBlock
 from dogbot.validation import config_error_from, read_json
 
 KEY = "held_out"
@@ -76,10 +76,9 @@ def read(folder: Path) -> dict[str, Any] | None:
     return block
 
 
-class _Figures(pydantic.BaseModel):
+class _Figures(ReadBack):
     """The block's ``family`` figures the report reads."""
 
-    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
     mazes: int = pydantic.Field(ge=1)
     passed: int = pydantic.Field(ge=0)
 
@@ -90,16 +89,14 @@ class _Figures(pydantic.BaseModel):
         return self
 
 
-class _Validation(pydantic.BaseModel):
-    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
+class _Validation(ReadBack):
     min_rate: Annotated[float, pydantic.Strict(False)] = pydantic.Field(ge=0, le=1)
     min_mazes: Annotated[float, pydantic.Strict(False)] = pydantic.Field(ge=0, le=1)
 
 
-class _Test(pydantic.BaseModel):
+class _Test(ReadBack):
     """How the block was made (``test_entry``), as far as the report reads and compares it."""
 
-    model_config = pydantic.ConfigDict(extra="allow", strict=True, allow_inf_nan=False)
     family: dict[str, Any]
     validation: _Validation
     trials_per_maze: int = pydantic.Field(ge=1)

@@ -159,9 +159,10 @@ class MazeFamily(Schema):
             return "test" if self.test[0] <= seed <= self.test[1] else "train"
         return "test" if int(self.layout_key(seed)[:16], 16) < self.test_share * 2**64 else "train"
 
-    def layout_once(self, seed: int) -> str | None:
-        """The key a draw takes each layout once by (None under the seed split, which did not)."""
-        return None if self.test_share is None else self.layout_key(seed)
+    def draw_key(self, seed: int) -> str:
+        """What a draw takes once: the layout, or under the seed split (which did not tell layouts
+        apart) the seed."""
+        return f"seed {seed}" if self.test_share is None else self.layout_key(seed)
 
     def describe(self) -> str:
         span = lambda pair: str(pair[0]) if pair[0] == pair[1] else f"{pair[0]}-{pair[1]}"  # noqa: E731

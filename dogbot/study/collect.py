@@ -45,7 +45,7 @@ class RunRecord:
     @property
     def episodes(self) -> int:
         """Episodes the run spent in all (its log's evaluations)."""
-        return int(sum(row["evaluations"] for row in self.log))
+        return self.episodes_until(int(self.log[-1]["generation"])) if self.log else 0
 
     @property
     def solved_episodes(self) -> int | None:
