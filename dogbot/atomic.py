@@ -63,7 +63,10 @@ def write_bytes(path: str | Path, data: bytes) -> None:
     try:
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     except OSError as error:
-        raise output_error(error, path.parent) from None
+        # Name the file asked for, and the folder that would not take it: "/proc: cannot
+        # write" alone hid which output it was (the folder is usually not what the user typed).
+        reason = error.strerror or error
+        raise OutputError(f"cannot create a file in {path.parent}: {reason}", source=path) from None
     try:
         # mkstemp makes the file private (0600); give it the mode a plain open() would.
         os.chmod(tmp, 0o666 & ~_umask())

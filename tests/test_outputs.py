@@ -65,6 +65,27 @@ def test_disk_full_is_one_line_and_the_old_file_stays(tmp_path: Path, monkeypatc
     assert path.read_text() == "old" and os.listdir(tmp_path) == ["checkpoint.json"]
 
 
+def test_a_folder_that_takes_no_new_file_names_the_file_and_the_folder(tmp_path: Path,
+                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    # /proc exists but refuses a new file; mkstemp fails there, not in mkdir.
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise OSError(errno.ENOENT, os.strerror(errno.ENOENT))
+
+    monkeypatch.setattr(atomic.tempfile, "mkstemp", refuse)
+    path = tmp_path / "x.png"
+    with pytest.raises(OutputError) as caught:
+        atomic.write_text(path, "x")
+    assert str(caught.value) == f"{path}: cannot create a file in {tmp_path}: No such file or directory"
+
+
+@pytest.mark.skipif(not Path("/proc/self").is_dir(), reason="needs Linux's /proc")
+def test_maze_show_into_proc_names_the_picture(tmp_path: Path) -> None:
+    result = CliRunner().invoke(main, ["maze", "show", str(MAZE1), "-o", "/proc/x.png"])
+    assert result.exit_code == 1
+    assert result.output.startswith("Error: /proc/x.png: cannot create a file in /proc: ")
+    assert result.output.count("\n") == 1
+
+
 @pytest.fixture(scope="module")
 def best_json(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return evolve_best(tmp_path_factory.mktemp("run"))
