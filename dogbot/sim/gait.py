@@ -62,6 +62,10 @@ per behaviour on 20 robots (noise seeds: servo offsets, foot friction)::
 
     dogbot twin gaits configs/maze1.yaml --cycles 50 --seeds 20
 
+These were measured before the twin's phase fix (docs/twin.md, "One idle frame a
+phase"): the corrected twin turns 2 % slower in place and spreads more. They stay
+until the README's result tables, all made with them, are re-run with the new ones.
+
 FORW's spread is the twin's too: the paper says its simulator adds random
 variation but gives no figure. ``dogbot calibrate`` replaces all of it with a
 real robot's measurements. The spreads are over all 20 robots' cycles, so they hold

@@ -118,11 +118,12 @@ class Walker:
         self.previous = behaviour
 
     def phase(self, codes: tuple[int, ...]) -> None:
-        """Strobe one word's codes, run until BUSY falls, and the frame the host needs to strobe again."""
+        """Strobe one word's codes and run until BUSY falls: the longest stroke's frames, then the
+        one idle frame in which the host sees BUSY low and strobes the next word (the boards take
+        it up at the next frame start, so that idle frame is the last of this phase's)."""
         self.boards.take_up(codes)
-        while self._frame():
+        while self._frame():  # the frame that returns False is the idle one
             pass
-        self._frame()
 
     # -- the boards' and the physics' side ---------------------------------
     def _frame(self) -> bool:

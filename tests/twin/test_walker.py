@@ -85,3 +85,18 @@ def test_without_mujoco_one_line_names_the_extra(monkeypatch: pytest.MonkeyPatch
         build_model(DEFAULT)
     assert "'twin' extra" in str(caught.value) and "dogbot[twin]" in str(caught.value)
     assert "\n" not in str(caught.value)
+
+
+def test_a_phase_is_its_longest_stroke_and_one_idle_frame() -> None:
+    """The host strobes the next word in the first frame it sees BUSY low, and the boards
+    take it up at the next frame start (firmware/legs.s, hardware/link.py): one idle frame
+    between phases, not two. A FORW cycle is then 2 x (19 + 1) frames of 20 ms, 0.8 s."""
+    walker = Walker(build_model(DEFAULT))
+    busy: list[bool] = []
+    walker.reset(2)
+    walker.on_frame = lambda record: busy.append(any(stroke is not None for stroke in record.strokes))
+    start = walker.time
+    walker.cycle("FORW")
+    walker.cycle("FORW")
+    assert busy == ([True] * 19 + [False]) * 4
+    assert walker.time - start == pytest.approx(1.6)
