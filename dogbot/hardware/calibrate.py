@@ -86,11 +86,17 @@ def arc_end(start: tuple[float, float, float], step: float, turn: float) -> tupl
     return start[0] + chord * math.cos(heading), start[1] + chord * math.sin(heading), start[2] + turn
 
 
+def content_lines(text: str) -> list[tuple[int, str]]:
+    """(line number, line) of a CSV's header and rows: blank lines and ``#`` comments skipped,
+    and a leading byte-order mark dropped (spreadsheets write one when they export UTF-8)."""
+    text = text.removeprefix("\ufeff")
+    return [(n, line) for n, line in enumerate(text.splitlines(), 1) if line.strip() and not line.lstrip().startswith("#")]
+
+
 def read_observations(path: str | Path, *, radians: bool = False) -> list[Observation]:
     """Parse the CSV; any bad row is a one-line ConfigError naming the file and row."""
     path = Path(path)
-    text = read_text(path)
-    lines = [(n, line) for n, line in enumerate(text.splitlines(), 1) if line.strip() and not line.lstrip().startswith("#")]
+    lines = content_lines(read_text(path))
     if not lines:
         raise ConfigError(f"no header; expected the columns {','.join(COLUMNS)}", source=path)
     rows = csv.reader(line for _, line in lines)
@@ -123,7 +129,11 @@ def _observation(path: Path, number: int, row: list[str], unit: float) -> Observ
             raise ConfigError(f"{where}: {column}: not a finite number: {cell.strip()!r}", source=path)
         values.append(value)
     x0, y0, h0, x1, y1, h1 = values
-    return Observation(behaviour, (x0, y0, h0 * unit), (x1, y1, h1 * unit))
+    observation = Observation(behaviour, (x0, y0, h0 * unit), (x1, y1, h1 * unit))
+    if not all(math.isfinite(v) for v in cycle_motion(observation.start, observation.end)):
+        # Finite poses can still overflow in the difference (1e308 to -1e308).
+        raise ConfigError(f"{where}: the cycle's step is not a finite number; are the poses in cm?", source=path)
+    return observation
 
 
 def _estimate(values: list[float]) -> Estimate:

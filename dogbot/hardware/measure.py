@@ -20,7 +20,7 @@ from pathlib import Path
 
 from dogbot.atomic import write_text
 from dogbot.errors import ConfigError
-from dogbot.hardware.calibrate import COLUMNS
+from dogbot.hardware.calibrate import COLUMNS, content_lines
 from dogbot.hardware.connect import SIM_PORT, open_robot
 from dogbot.hardware.safety import stop_report
 from dogbot.interrupt import check_interrupt, deferred_interrupts, interruptible
@@ -73,7 +73,9 @@ def measure(
     """Run ``cycles`` cycles of each behaviour; append one CSV row per cycle. Returns the rows written."""
     path = Path(observations_csv)
     text = read_text(path) if path.exists() else ",".join(COLUMNS) + "\n"
-    if port == SIM_PORT and text.strip().splitlines()[1:]:
+    if text and not text.endswith("\n"):
+        text += "\n"  # a hand-edited file without a final newline: new rows start on a line of their own
+    if port == SIM_PORT and content_lines(text)[1:]:
         # Simulated cycles appended to measured ones would be fitted together as one robot.
         raise ConfigError("already holds observations; --port sim records simulated cycles only into a new file",
                           source=path)

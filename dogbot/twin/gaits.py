@@ -76,8 +76,9 @@ class BehaviourGait:
         """The issue's figures: means and sds of dx, dy, dyaw; tilt; falls; drag share."""
         m = self.body_motions()
         sd = [statistics.stdev(m[:, i]) if len(m) > 1 else 0.0 for i in range(3)]
+        mean = m.mean(axis=0) if len(m) else np.full(3, math.nan)  # every cycle fell: no motion
         return {
-            "dx": float(m[:, 0].mean()), "dy": float(m[:, 1].mean()), "dyaw": float(m[:, 2].mean()),
+            "dx": float(mean[0]), "dy": float(mean[1]), "dyaw": float(mean[2]),
             "dx_sd": sd[0], "dy_sd": sd[1], "dyaw_sd": sd[2],
             "max_roll_deg": self.max_roll_deg, "max_pitch_deg": self.max_pitch_deg,
             "falls": self.falls, "drag": self.drag,

@@ -128,7 +128,7 @@ def _trunk(worldbody: ET.Element, settings: TwinSettings, sensors: Mapping[str, 
     trunk = ET.SubElement(worldbody, "body", name="trunk", pos="0 0 0.5")
     ET.SubElement(trunk, "freejoint", name="root")
     ET.SubElement(trunk, "geom", name="chassis", type="box", size=_vec(body.length / 2 * CM, body.width / 2 * CM, body.height / 2 * CM),
-                  mass=_vec(body.mass - body.stack_mass), rgba="0.75 0.6 0.3 1")
+                  mass=_vec(body.mass - (body.stack_mass if body.stack_height > 0 else 0.0)), rgba="0.75 0.6 0.3 1")
     if body.stack_height > 0:
         ET.SubElement(trunk, "geom", name="stack", type="box",
                       size=_vec(body.stack_length / 2 * CM, body.stack_width / 2 * CM, body.stack_height / 2 * CM),

@@ -21,8 +21,9 @@ from __future__ import annotations
 import math
 from typing import Annotated, Literal
 
-from pydantic import Field, field_validator
+from pydantic import Field, ValidationInfo, field_validator
 
+from dogbot.legtables import FRAME_S as SERVO_FRAME_S
 from dogbot.legtables import LEGS
 from dogbot.validation import Schema
 
@@ -41,7 +42,16 @@ class BodySettings(Schema):
     stack_length: float = Field(16.0, gt=0)
     stack_width: float = Field(12.0, gt=0)
     stack_mass: float = Field(0.3, ge=0)
-    """Part of ``mass`` that sits in the stack: it lifts the centre of mass."""
+    """Part of ``mass`` that sits in the stack: it lifts the centre of mass. With no stack
+    (``stack_height`` 0) it stays in the chassis, so the robot weighs the same."""
+
+    @field_validator("stack_mass")
+    @classmethod
+    def _part_of_the_mass(cls, stack_mass: float, info: ValidationInfo) -> float:
+        mass = info.data.get("mass")
+        if mass is not None and stack_mass >= mass:
+            raise ValueError(f"must be less than body.mass ({mass:g} kg), of which it is a part")
+        return stack_mass
 
 
 class LegSettings(Schema):
@@ -146,3 +156,14 @@ class TwinSettings(Schema):
     trim: TrimSettings = TrimSettings()
     timestep: float = Field(0.002, gt=0, le=0.005)
     """Physics step, s: ten per 20 ms servo frame."""
+
+    @field_validator("timestep")
+    @classmethod
+    def _divides_the_frame(cls, timestep: float) -> float:
+        # The walker runs a whole number of steps per frame: any other step would stretch or
+        # shrink the boards' 20 ms frame, and with it every cycle's timing.
+        steps = SERVO_FRAME_S / timestep
+        if abs(steps - round(steps)) > 1e-6:
+            raise ValueError(f"must divide the {SERVO_FRAME_S * 1000:g} ms servo frame into whole steps "
+                             f"(e.g. 0.002 or 0.004), got {timestep:g}")
+        return timestep

@@ -15,6 +15,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 
 from dogbot.atomic import write_json, write_text
+from dogbot.errors import ConfigError
 from dogbot.hardware.calibrate import Observation, fit, robot_block
 from dogbot.robot import SENSOR_SEGMENTS
 from dogbot.twin.gaits import BehaviourGait, measure
@@ -74,6 +75,8 @@ def gaits_command(
     gaits = measure(twin, behaviours=behaviours, cycles=cycles, seeds=seeds, seed=seed)
     echo(f"{cycles} cycles x {seeds} noise seeds per behaviour ({source or 'the twin defaults'}; seed {seed})")
     echo("\n".join(table(gaits)))
+    if out is not None or json_out is not None:
+        _refuse_unmeasured(gaits, source)
     if out is not None:
         write_text(out, gait_block(gaits, source))
         echo(f"wrote {out}")
@@ -81,3 +84,13 @@ def gaits_command(
         write_json(json_out, {name: gait.summary() for name, gait in gaits.items()})
         echo(f"wrote {json_out}")
     return gaits
+
+
+def _refuse_unmeasured(gaits: dict[str, BehaviourGait], source: str) -> None:
+    """A behaviour whose every cycle fell has no motion to fit or summarise: say so, rather than
+    write a gait that leaves it at its default, or NaN into JSON."""
+    for name, gait in gaits.items():
+        if len(gait.cycles) < 2:
+            raise ConfigError(f"{name}: {len(gait.cycles)} cycles without a fall ({gait.falls} falls): "
+                              "nothing to write; change the twin's settings or measure more cycles",
+                              source=source or "the twin defaults")

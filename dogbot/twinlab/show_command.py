@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
@@ -45,9 +47,12 @@ def show_command(
         trace.mark_cycle()
         walker.cycle(behaviour)
     trace.mark_cycle()
-    x, y, heading = walker.pose()
-    x0, y0, heading0 = trace.poses[0]
-    echo(f"{behaviour}: {cycles} cycles, {walker.time:.2f} s: moved {x - x0:+.1f}, {y - y0:+.1f} cm, turned {heading - heading0:+.3f} rad"
+    x, y, _ = walker.pose()
+    x0, y0, _ = trace.poses[0]
+    # Headings are wrapped to (-pi, pi]: add up the frame-to-frame turns, or a turn past
+    # half a revolution would come out with the wrong sign.
+    turned = sum(math.remainder(b[2] - a[2], math.tau) for a, b in zip(trace.poses, trace.poses[1:]))
+    echo(f"{behaviour}: {cycles} cycles, {walker.time:.2f} s: moved {x - x0:+.1f}, {y - y0:+.1f} cm, turned {turned:+.3f} rad"
          + (" (fell)" if walker.fell else ""))
     echo(f"wrote {draw_twin(trace, behaviour, out)}")
     if filmer is not None:

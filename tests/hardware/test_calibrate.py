@@ -120,6 +120,9 @@ def test_radians_flag(tmp_path: Path) -> None:
         ("behaviour,x,y\nFORW,0,0\n", "obs.csv: row 1: expected the header behaviour,x0,y0,heading0,x1,y1,heading1"),
         (HEADER + "\n", "obs.csv: no observations after the header"),
         (HEADER + "\nBACK,0,0,0,-9,0,0\n", "obs.csv: BACK: one observation cannot give a spread"),
+        # Each pose is finite, but the step between them overflows.
+        (HEADER + "\nFORW,-1e308,0,0,1e308,0,0\nFORW,0,0,0,1,0,0\n",
+         "obs.csv: row 2: the cycle's step is not a finite number; are the poses in cm?"),
     ],
 )
 def test_bad_csv_is_one_line_naming_the_row(tmp_path: Path, body: str, message: str) -> None:
@@ -154,3 +157,11 @@ def test_a_port_that_is_not_there_lists_the_ports_calibrate_takes(tmp_path: Path
     assert result.exit_code == 1
     assert result.output == "Error: simulator: no such port; --port takes /dev/parportN or sim\n"
     assert not (tmp_path / "obs.csv").exists()
+
+
+def test_a_byte_order_mark_before_the_header_is_read_past(tmp_path: Path) -> None:
+    # Spreadsheets that export "CSV UTF-8" start the file with one.
+    path = _csv(tmp_path / "obs.csv", [("LEFT", 0, 0, 0, 0, 0, 15), ("LEFT", 0, 0, 0, 0, 0, 17)])
+    path.write_bytes("\ufeff".encode() + path.read_bytes())
+    fits, _, _ = calibrate(path)
+    assert fits[0].behaviour == "LEFT" and fits[0].turn.mean == pytest.approx(math.radians(16))

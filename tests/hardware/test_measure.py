@@ -129,3 +129,18 @@ def test_observations_that_are_not_text_are_one_line(tmp_path: Path) -> None:
         measure("sim", csv, ["FORW"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT)
     assert str(caught.value) == f"{csv}: not utf-8 text"
 
+
+
+def test_rows_recorded_after_a_last_line_without_newline_start_a_line_of_their_own(tmp_path: Path) -> None:
+    csv = tmp_path / "obs.csv"
+    csv.write_text("# measured on the kitchen floor\nbehaviour,x0,y0,heading0,x1,y1,heading1")  # no final newline
+    assert measure("sim", csv, ["FORW"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT) == 2
+    lines = csv.read_text().splitlines()
+    assert lines[1] == "behaviour,x0,y0,heading0,x1,y1,heading1" and lines[2].startswith("FORW,")
+    assert len(read_observations(csv)) == 2
+
+
+def test_a_file_of_comments_and_a_header_is_not_taken_for_measurements(tmp_path: Path) -> None:
+    csv = tmp_path / "obs.csv"
+    csv.write_text("# robot 2, new feet\n\nbehaviour,x0,y0,heading0,x1,y1,heading1\n")
+    assert measure("sim", csv, ["LEFT"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT) == 2

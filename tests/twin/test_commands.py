@@ -5,12 +5,14 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import pytest
 import yaml
 from click.testing import CliRunner
 
 from dogbot.cli import main
 from dogbot.config import RobotConfig
 from dogbot.twin.gaits import measure
+from dogbot.twin.model import build_model
 from dogbot.twin.settings import PAPER_FIT, TwinSettings
 
 KEYS = {"dx", "dy", "dyaw", "dx_sd", "dy_sd", "dyaw_sd", "max_roll_deg", "max_pitch_deg", "falls", "drag",
@@ -55,3 +57,41 @@ def test_the_paper_fit_drifts_right_as_the_paper_measured() -> None:
     assert abs(nominal["dyaw"]) < 0.04
     assert -0.16 <= fitted["dyaw"] <= -0.085
     assert fitted["dx"] >= 8.0
+
+
+def test_gaits_with_a_behaviour_that_always_falls_writes_nothing(tmp_path: Path) -> None:
+    # Servos too weak to hold the robot up: every FORW cycle falls, so there is no motion to fit.
+    out, table = tmp_path / "gait.yaml", tmp_path / "gait.json"
+    result = CliRunner().invoke(main, ["twin", "gaits", "--cycles", "2", "--seeds", "1", "--behaviour", "FORW",
+                                       "--set", "twin.servo.torque_nm=0.02", "--out", str(out), "--json", str(table)])
+    assert result.exit_code == 1, result.output
+    last = result.output.strip().splitlines()[-1]
+    assert last.startswith("Error: the twin defaults: FORW: 0 cycles without a fall (")
+    assert "Traceback" not in result.output and not out.exists() and not table.exists()
+
+
+def test_show_adds_up_a_turn_past_half_a_revolution(tmp_path: Path) -> None:
+    # Seven LEFT cycles turn about 3.8 rad; the wrapped headings' difference would say -2.5.
+    result = CliRunner().invoke(main, ["twin", "show", "--behaviour", "LEFT", "--cycles", "7",
+                                       "--out", str(tmp_path / "left.png")])
+    turned = float(result.output.split("turned ")[1].split(" rad")[0])
+    assert 3.2 < turned < 4.4, result.output
+
+
+def test_a_stack_heavier_than_the_body_is_one_line() -> None:
+    result = CliRunner().invoke(main, ["twin", "gaits", "--set", "twin.body.stack_mass=2.0"])
+    assert result.exit_code == 1, result.output
+    assert result.output.strip().splitlines() == [
+        "Error: --set: twin.body.stack_mass: must be less than body.mass (1 kg), of which it is a part"]
+
+
+def test_a_timestep_that_does_not_divide_the_servo_frame_is_refused() -> None:
+    with pytest.raises(ValueError, match="must divide the 20 ms servo frame into whole steps"):
+        TwinSettings.model_validate({"timestep": 0.003})
+    assert TwinSettings.model_validate({"timestep": 0.004}).timestep == 0.004
+
+
+def test_no_stack_keeps_the_robots_mass() -> None:
+    for body in ({}, {"stack_height": 0}):
+        model = build_model(TwinSettings.model_validate({"body": body})).model
+        assert float(model.body_mass.sum()) == pytest.approx(1.5, abs=1e-4), body
