@@ -8,6 +8,7 @@ lives here.
 from __future__ import annotations
 
 import functools
+import math
 from collections.abc import Callable
 from typing import Any, TypeVar
 
@@ -275,6 +276,13 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
               ask=wait_for_enter, say=click.echo)
 
 
+def _sim_speed(value: float) -> float:
+    # FloatRange lets NaN through, and a speed near 0 waits past the clock's end (an OverflowError).
+    if math.isnan(value) or 0 < value < 1e-3:
+        raise click.BadParameter(f"{value:g}: expected 0 (no waiting) or 0.001 to 1e6")
+    return value
+
+
 @main.command()
 @click.argument("best", metavar="BEST")
 @click.option("--port", help="Run on the robot: /dev/parportN, 'sim' for the virtual robot, "
@@ -285,8 +293,9 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
 @click.option("--out", "-o", type=click.Path(dir_okay=False), help="Picture of the path: .png, .svg, .pdf, .jpg, or .gif for an animation.")
 @click.option("--steps", type=click.IntRange(min=1, max=MAX_STEPS), help="Override the episode's step limit.")
 @click.option("--show", is_flag=True, help="Animate the episode in a window (needs a display).")
-@click.option("--sim-speed", type=click.FloatRange(min=0), default=1.0, show_default=True,
-              help="With --port sim: times faster than real time (0: no waiting).")
+@click.option("--sim-speed", type=click.FloatRange(min=0, max=1e6), default=1.0, show_default=True,
+              callback=lambda ctx, param, value: _sim_speed(value),
+              help="With --port sim: times faster than real time, 0.001 to 1e6 (0: no waiting).")
 @click.option("--trace", type=click.Path(dir_okay=False), help="With --port sim: append each latched word to this file.")
 @domain_errors
 def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None:  # type: ignore[no-untyped-def]

@@ -31,7 +31,7 @@ from dogbot.maze.family import MazeFamily
 from dogbot.resources import resolve_maze
 from dogbot.sim.gait import SHIPPED_GAIT, GaitModel, Motion
 from dogbot.twin.settings import TwinSettings
-from dogbot.validation import SHA256_PATTERN, Schema, config_error_from, describe, read_yaml
+from dogbot.validation import SHA256_PATTERN, Schema, config_error_from, describe, read_yaml, unreadable_value
 
 
 class MotionConfig(Schema):
@@ -436,11 +436,19 @@ def check_maze_exists(config: ExperimentConfig, source: str | Path, key_prefix: 
             raise ConfigError(f"{path}: no such maze file", source=source, key=key)
 
 
+def _apply_overrides(data: dict[str, Any], overrides: dict[str, Any]) -> None:
+    """Set each dotted key. Another maze drops the stored maze's hash, as ``--maze`` does: the
+    hash names the file it was taken of, so it would call the new maze a changed old one."""
+    if "maze" in overrides and "maze_sha256" not in overrides:
+        data.pop("maze_sha256", None)
+    for dotted, value in overrides.items():
+        set_dotted(data, dotted, value)
+
+
 def _parse_with(data: Any, path: Path, overrides: dict[str, Any]) -> ExperimentConfig:
     if isinstance(data, dict):
         data = dict(data)
-        for dotted, value in overrides.items():
-            set_dotted(data, dotted, value)
+        _apply_overrides(data, overrides)
     try:
         return parse_config(data, path)
     except ConfigError as error:
@@ -477,8 +485,7 @@ def set_dotted(data: dict[str, Any], dotted: str, value: Any) -> None:
 def with_overrides(config: ExperimentConfig, overrides: dict[str, Any], source: str | Path) -> ExperimentConfig:
     """``config`` with dotted keys changed and validated again (``--set robot.gait.FORW.turn=-0.16``)."""
     data = config.to_dict()
-    for dotted, value in overrides.items():
-        set_dotted(data, dotted, value)
+    _apply_overrides(data, overrides)
     return parse_config(data, source)
 
 
@@ -496,6 +503,8 @@ def parse_settings(settings: Sequence[str]) -> dict[str, Any]:
         except yaml.YAMLError as error:
             problem = getattr(error, "problem", None) or "not a YAML value"
             raise UsageError(f"{value!r}: {problem}", source="--set", key=key.strip()) from None
+        except (RecursionError, ValueError) as error:
+            raise UsageError(unreadable_value(error), source="--set", key=key.strip()) from None
     # Files made absolute here, where the user typed them: a sweep stores these settings and its
     # Dask workers, in other working directories, read them again.
     return _from_working_directory(parsed)

@@ -36,6 +36,7 @@ Loading never evaluates anything: tokens are parsed against the primitive set.
 from __future__ import annotations
 
 import hashlib
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -109,8 +110,9 @@ class LoadedProgram:
 
     @property
     def file(self) -> str:
-        """The record's file: ``source`` without its ``#N``."""
-        return self.source.partition("#")[0]
+        """The record's file: ``source`` without its ``#N`` (a "#" in the file's own name stays)."""
+        name, sep, number = self.source.rpartition("#")
+        return name if sep and re.fullmatch(r"[0-9]+", number) and not Path(self.source).exists() else self.source
 
     def maze_config(self, mazes: Sequence[str | Path] = ()) -> ExperimentConfig:
         """The config to run the program with: in ``mazes`` (files or shipped names), or in the
@@ -149,9 +151,9 @@ def split_spec(spec: str | Path) -> tuple[Path, int | None]:
     """``FILE``, ``FILE#N`` or a run folder (its best.json): the file, and the entry number if one is given."""
     text = str(spec)
     name, index = text, None
-    if "#" in text:
+    if "#" in text and not Path(text).exists():  # a file or folder whose own name holds a "#" is itself
         name, _, number = text.rpartition("#")
-        if not number.isdigit():
+        if not re.fullmatch(r"[0-9]+", number):  # ASCII digits only: str.isdigit also takes "²" and "١"
             raise ConfigError(f"entry number must be a non-negative integer, got {number!r}", source=name)
         index = int(number)
     path = Path(name)

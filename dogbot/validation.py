@@ -45,6 +45,16 @@ def read_json(path: str | Path, *, missing: str = MISSING) -> Any:
         return json.loads(read_text(path, missing=missing))
     except json.JSONDecodeError as error:
         raise ConfigError(f"not valid JSON (truncated?): {error}", source=path) from None
+    except (RecursionError, ValueError) as error:
+        raise ConfigError(f"not a dogbot file: {unreadable_value(error)}", source=path) from None
+
+
+def unreadable_value(error: RecursionError | ValueError) -> str:
+    """Why a parser gave up on well-formed text: nesting too deep, or an integer too long
+    for Python to convert (its 4300-digit limit); no dogbot file holds either."""
+    if isinstance(error, RecursionError):
+        return "nested too deeply"
+    return str(error).split(";")[0]
 
 
 UNKNOWN_KEY = "unknown_key"  # the error type of a key no schema field has
@@ -201,6 +211,12 @@ def _construct_mapping(loader: _UniqueKeyLoader, node: yaml.MappingNode, deep: b
     seen: set[Any] = set()
     for key_node, _ in node.value:
         key = loader.construct_object(key_node, deep=deep)  # type: ignore[no-untyped-call]
+        try:
+            hash(key)
+        except TypeError:  # "? [a]": a list or mapping as a key, which no dogbot file has
+            raise yaml.constructor.ConstructorError(
+                None, None, f"a {type(key).__name__} as a key", key_node.start_mark
+            ) from None
         if key in seen:
             raise yaml.constructor.ConstructorError(
                 None, None, f"duplicate key {key!r}", key_node.start_mark
@@ -232,4 +248,6 @@ def read_yaml(path: str | Path) -> tuple[Any, bytes]:
         raise ConfigError(f"YAML syntax error{where}: {what}", source=path) from None
     except yaml.YAMLError as error:
         raise ConfigError(f"YAML syntax error: {str(error).splitlines()[0]}", source=path) from None
+    except (RecursionError, ValueError) as error:
+        raise ConfigError(f"not a dogbot file: {unreadable_value(error)}", source=path) from None
     return data, raw

@@ -208,3 +208,27 @@ def test_an_elite_larger_than_a_generation_or_a_dead_cache_setting_is_refused_be
     tables = invoke("baseline", "random", "maze1", "--episodes", "21", "--out", tmp_path / "b", "-q",
                     "--set", "gp.population=7", "--set", "evolution.validation.trials=5")
     assert tables.exit_code == 0, tables.output  # rounds of 7 random tables: no elite involved
+
+
+def test_files_too_deep_or_with_too_long_numbers_or_list_keys_are_one_line(tmp_path: Path) -> None:
+    deep_json, deep_yaml = tmp_path / "deep.json", tmp_path / "deep.yaml"
+    deep_json.write_text("[" * 1000 + "]" * 1000)
+    deep_yaml.write_text("x: " + "[" * 1000 + "]" * 1000 + "\n")
+    long_seed, list_key = tmp_path / "long.yaml", tmp_path / "key.yaml"
+    long_seed.write_text("seed: " + "9" * 5000 + "\n")
+    list_key.write_text("? [a]\n: 2\n")
+    one_line(invoke("replay", deep_json), 1, f"Error: {deep_json}: not a dogbot file: nested too deeply")
+    one_line(invoke("maze", "show", deep_yaml), 1, f"Error: {deep_yaml}: not a dogbot file: nested too deeply")
+    one_line(invoke("evolve", long_seed), 1, f"Error: {long_seed}: not a dogbot file: Exceeds the limit (4300 digits) "
+             "for integer string conversion: value has 5000 digits")
+    one_line(invoke("maze", "show", list_key), 1, f"Error: {list_key}: YAML syntax error at line 1, column 3: a list as a key")
+    one_line(invoke("evolve", REPO / "configs" / "maze1.yaml", "--set", "seed=" + "9" * 5000), 2,
+             "Error: --set: seed: Exceeds the limit (4300 digits) for integer string conversion: value has 5000 digits")
+
+
+def test_set_maze_on_a_run_config_with_a_maze_hash_runs_in_the_new_maze(run_folder: Path, tmp_path: Path) -> None:
+    # The stored hash belongs to the run's own maze: it must not call maze 2 "changed".
+    result = invoke("evolve", run_folder / "config.yaml", "--set", "maze=maze2", "--out", tmp_path / "m2", *QUICK)
+    assert result.exit_code == 0, result.output
+    copied = tmp_path / "m2" / yaml.safe_load((tmp_path / "m2" / "config.yaml").read_text())["maze"]
+    assert copied.read_bytes() == (REPO / "mazes" / "maze2.yaml").read_bytes()

@@ -78,7 +78,7 @@ def validate_command(
     if record:
         if not in_family:
             raise UsageError("records a maze family's figures: give --family CONFIG", source="--record")
-        record_file = held_out.check_recordable(loaded.file, "#" in loaded.source)
+        record_file = held_out.check_recordable(loaded.file, loaded.file != loaded.source)
     if in_family:  # --maze: those mazes instead
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config

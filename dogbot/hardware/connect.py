@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import os
+import stat
 import sys
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -10,6 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TextIO
 
+from dogbot.atomic import check_target
 from dogbot.episode.body import Referee
 from dogbot.errors import OutputError
 from dogbot.hardware.link import Link, WallClock
@@ -52,10 +55,7 @@ def open_robot(
     latched word to, as it happens (a live log, so not written atomically);
     ``also``: the other ports the caller takes (``brain-sim``), named when a port is not there.
     """
-    try:
-        trace_file: TextIO | None = open(trace, "a", encoding="utf-8", buffering=1) if trace else None  # noqa: SIM115
-    except OSError as error:
-        raise OutputError(error.strerror or str(error), source=trace) from None
+    trace_file = _open_trace(trace) if trace else None
     try:
         if port == SIM_PORT:
             broken: list[OutputError] = []
@@ -96,3 +96,20 @@ def open_robot(
             except OSError as error:  # the last lines could not be flushed: one line, naming the file
                 if sys.exc_info()[0] is None:  # (an error already on its way out is the one to tell)
                     raise OutputError(error.strerror or str(error), source=trace) from None
+
+
+def _open_trace(trace: str | Path) -> TextIO:
+    """The trace file, opened to append. Like every output, only a regular file: a FIFO would
+    block the open for good (before the link is up, so no STOP could follow), and a symlink
+    would send the log elsewhere. O_NONBLOCK keeps the open itself from waiting on a FIFO
+    that appears after the check."""
+    check_target(trace)
+    try:
+        fd = os.open(trace, os.O_WRONLY | os.O_APPEND | os.O_CREAT | os.O_NOFOLLOW | os.O_NONBLOCK, 0o666)
+    except OSError as error:
+        raise OutputError(error.strerror or str(error), source=trace) from None
+    if not stat.S_ISREG(os.fstat(fd).st_mode):
+        os.close(fd)
+        raise OutputError("exists and is not a regular file; not writing the trace there", source=trace)
+    os.set_blocking(fd, True)
+    return open(fd, "a", encoding="utf-8", buffering=1)  # noqa: SIM115 - closed as the block ends

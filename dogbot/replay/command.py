@@ -139,6 +139,9 @@ def replay(
     same_episode = (not on_twin and seed == stored_seed and steps in (None, loaded.config.episode.max_steps)
                     and same_maze)
     stored = loaded.record.get("episode_fitness") if same_episode else None
+    if stored is not None and not _is_number(stored):
+        echo(f"note: {loaded.file}: episode_fitness: not a number ({stored!r}); nothing to compare with")
+        stored = None
     if stored is not None and fitness is not None:
         verdict = "reproduces" if fitness == stored else f"DIFFERS from ({fitness - stored:+.6g})"
         echo(f"{verdict} the stored episode fitness {stored!r} (seed {seed})")
@@ -154,3 +157,8 @@ def replay(
     if show and not why_no_window and known:
         show_live(experiment.maze, result)
     return ReplayOutcome(result, fitness, seed, stored, picture, latched)
+
+
+def _is_number(value: object) -> bool:
+    """A stored figure to compare with: a finite int or float (JSON's true is not one)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)

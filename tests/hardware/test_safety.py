@@ -213,12 +213,17 @@ def test_sigterm_at_a_prompt_raises_at_once_but_an_ignored_sighup_stays_ignored(
         signal.signal(signal.SIGHUP, previous)
 
 
-def test_a_trace_that_cannot_be_written_names_it_and_the_legs_still_stop(best_json: Path, boards: Boards) -> None:
+def test_a_trace_that_cannot_be_written_names_it_and_the_legs_still_stop(best_json: Path, boards: Boards,
+                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
     from dogbot.errors import OutputError
+    from dogbot.hardware import connect
 
+    # A disk that fills up mid-episode: the trace opens, then every write fails. (/dev/full
+    # itself is refused as a trace target now, as every device is.)
+    monkeypatch.setattr(connect, "_open_trace", lambda trace: open("/dev/full", "a", encoding="utf-8", buffering=1))
     with pytest.raises(OutputError) as caught:
-        replay(str(best_json), port="sim", sim_speed=0, trace="/dev/full", echo=lambda line: None)
-    assert str(caught.value) == "/dev/full: No space left on device"
+        replay(str(best_json), port="sim", sim_speed=0, trace="words.txt", echo=lambda line: None)
+    assert str(caught.value) == "words.txt: No space left on device"
     _assert_stopped(boards[0])
 
 

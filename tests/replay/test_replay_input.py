@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import threading
 from pathlib import Path
 
 import pytest
@@ -117,3 +119,60 @@ def test_a_port_that_is_not_there_lists_the_ports_or_hints_at_ppdev(best_json: P
     result = _replay(best_json, "--port", port)
     assert result.exit_code == 1
     assert result.output == f"Error: {says}\n"
+
+
+def test_a_run_folder_with_a_hash_in_its_name_is_itself(best_json: Path, tmp_path: Path) -> None:
+    # evolve --out 'o#1' prints "next: dogbot replay 'o#1/best.json'": that command must work.
+    folder = tmp_path / "o#1"
+    shutil.copytree(best_json.parent, folder)
+    for spec in (folder, folder / "best.json"):
+        result = CliRunner().invoke(main, ["replay", str(spec)])
+        assert result.exit_code == 0, result.output
+    result = CliRunner().invoke(main, ["replay", f"{folder / 'best.json'}#0"])
+    assert result.exit_code == 0, result.output
+
+
+@pytest.mark.parametrize("number", ["²", "١", "-1"])
+def test_an_entry_number_is_ascii_digits(best_json: Path, number: str) -> None:
+    result = CliRunner().invoke(main, ["replay", f"{best_json}#{number}"])
+    assert result.exit_code == 1
+    assert result.output == f"Error: {best_json}: entry number must be a non-negative integer, got {number!r}\n"
+
+
+def test_a_stored_episode_fitness_that_is_not_a_number_is_a_note(best_json: Path, tmp_path: Path) -> None:
+    record = json.loads(best_json.read_text())
+    record["episode_fitness"] = "x"
+    damaged = tmp_path / "best.json"
+    damaged.write_text(json.dumps(record))
+    shutil.copy(best_json.parent / "maze.yaml", tmp_path)
+    result = CliRunner().invoke(main, ["replay", str(damaged)])
+    assert result.exit_code == 0, result.output
+    assert f"note: {damaged}: episode_fitness: not a number ('x'); nothing to compare with" in result.output
+
+
+def test_a_trace_into_a_fifo_or_through_a_symlink_is_refused(best_json: Path, tmp_path: Path) -> None:
+    # A FIFO blocked the open for good (only kill -9 ended it); a symlink wrote elsewhere.
+    fifo, target, link = tmp_path / "fifo", tmp_path / "target.txt", tmp_path / "link.txt"
+    os.mkfifo(fifo)
+    target.write_text("kept\n")
+    link.symlink_to(target)
+    for trace, says in ((fifo, "exists and is not a regular file"), (link, "is a symlink")):
+        results: list = []
+        args = ["replay", str(best_json), "--port", "sim", "--sim-speed", "0", "--trace", str(trace)]
+        # In a daemon thread: a regression blocks in open(), and must fail the test, not hang it.
+        runner = threading.Thread(target=lambda: results.append(CliRunner().invoke(main, args)), daemon=True)
+        runner.start()
+        runner.join(60)
+        assert results, f"replay --trace {trace.name} still running after 60 s"
+        result = results[0]
+        assert result.exit_code == 1, result.output
+        assert result.output.startswith(f"Error: {trace}: {says}"), result.output
+    assert target.read_text() == "kept\n"
+
+
+@pytest.mark.parametrize("speed", ["nan", "1e-300"])
+def test_a_sim_speed_that_is_not_a_number_or_near_zero_is_a_usage_error(best_json: Path, speed: str) -> None:
+    result = CliRunner().invoke(main, ["replay", str(best_json), "--port", "sim", "--sim-speed", speed, "--steps", "2"])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines()[-1] == (
+        f"Error: Invalid value for '--sim-speed': {speed}: expected 0 (no waiting) or 0.001 to 1e6")
