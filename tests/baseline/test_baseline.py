@@ -266,14 +266,15 @@ def test_ctrl_c_in_the_final_validation_leaves_the_run_finished_and_resumable(mo
     import dogbot.baseline.run as baseline_run
     from dogbot.baseline.state import can_resume, load
 
-    advance(prepare("qlearning", "maze1", episodes=105, seed=3, out=tmp_path / "whole", overrides=CUT))
+    # (seed 5: a run that ends by its budget, not solved, with the shipped gait)
+    advance(prepare("qlearning", "maze1", episodes=105, seed=5, out=tmp_path / "whole", overrides=CUT))
 
     def interrupted(handle):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(baseline_run, "_validate_best", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        advance(prepare("qlearning", "maze1", episodes=105, seed=3, out=tmp_path / "cut", overrides=CUT))
+        advance(prepare("qlearning", "maze1", episodes=105, seed=5, out=tmp_path / "cut", overrides=CUT))
     state = load(tmp_path / "cut" / "checkpoint.json")
     assert (state.finished, state.episodes) == ("budget", 103)
     assert can_resume(dataclasses.replace(state, method="ppo"))
