@@ -263,8 +263,10 @@ def wait_for_enter(text: str) -> None:
 @click.argument("best", metavar="BEST")
 @bootstrap_options("the brain board", "Write the image to --out DIR/brain.s19 and exit (no port).",
                    "With --build-only: directory for brain.s19.")
+@click.option("--maze", type=click.Path(dir_okay=False), metavar="FILE|NAME",
+              help="The maze the robot will walk, for its step limit (default: the program's own, beside BEST).")
 @domain_errors
-def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:  # type: ignore[no-untyped-def]
+def flash_brain(best, port, baud, retries, enable_cop, build_only, out, maze) -> None:  # type: ignore[no-untyped-def]
     """Build the brain image for BEST (best.json, hall_of_fame.json#N counted from 0, or a run folder) and flash the brain board."""
     from dogbot.brain.flash import flash_brain as run_flash
 
@@ -272,7 +274,7 @@ def flash_brain(best, port, baud, retries, enable_cop, build_only, out) -> None:
         raise click.UsageError("--build-only needs --out DIR")
     if not build_only and not port:
         raise click.UsageError("--port is required to flash (or use --build-only --out DIR)")
-    run_flash(best, port, int(baud), build_only=build_only, out=out, retries=retries, cop=enable_cop,
+    run_flash(best, port, int(baud), build_only=build_only, out=out, maze=maze, retries=retries, cop=enable_cop,
               ask=wait_for_enter, say=click.echo)
 
 

@@ -17,6 +17,7 @@ from dogbot.atomic import write_text
 from dogbot.brain.image import Firmware, image_for_tree
 from dogbot.brain.report import brain_image_line
 from dogbot.errors import UsageError
+from dogbot.experiment import Experiment
 from dogbot.flash import build
 from dogbot.flash.legs import DEFAULT_RETRIES, check_bootstrap, flash_image, load_talker
 from dogbot.programfile import load_program
@@ -29,15 +30,22 @@ START_HINT = (
 
 
 def flash_brain(spec: str, port: str | None, baud: int, *, build_only: bool = False, out: str | Path | None = None,
-                retries: int = DEFAULT_RETRIES, cop: bool = False, images_dir: Path | None = None,
-                ask: Callable[[str], None] = input, say: Callable[[str], None] = print,
-                sleep: Callable[[float], None] = time.sleep) -> Path | int:
-    """Build the brain image for ``spec``; write it to ``out`` (``build_only``) or flash it on ``port``."""
+                maze: str | Path | None = None, retries: int = DEFAULT_RETRIES, cop: bool = False,
+                images_dir: Path | None = None, ask: Callable[[str], None] = input,
+                say: Callable[[str], None] = print, sleep: Callable[[float], None] = time.sleep) -> Path | int:
+    """Build the brain image for ``spec``; write it to ``out`` (``build_only``) or flash it on ``port``.
+
+    The image counts the step limit of the maze the robot will walk: ``maze``, or the
+    program's own, as ``replay --port brain-sim`` does, so the image checked there is
+    the one flashed (with ``episode.steps_per_metre`` the limit depends on the maze)."""
     loaded = load_program(spec)
     firmware_dir = images_dir if images_dir is not None else build.SHIPPED_DIR
-    image = image_for_tree(loaded.tree, loaded.record["typing"], loaded.config.episode.limits(),
+    experiment = Experiment.from_config(loaded.maze_config([maze] if maze else []), loaded.file, "config.")
+    limits = experiment.limits(0)
+    image = image_for_tree(loaded.tree, loaded.record["typing"], limits,
                            source=loaded.source, firmware=Firmware.load(firmware_dir))
     say(brain_image_line(image))
+    say(f"step limit {limits.max_steps} (maze {experiment.mazes[0].name}); dead after {limits.dead_repeats} repeats")
     if build_only:
         if out is None:
             raise UsageError("--build-only needs --out DIR")

@@ -139,3 +139,30 @@ def test_a_stale_symbol_file_is_refused_not_built_with_a_gap(tmp_path: Path) -> 
                              if not line.endswith(" TURNS")))
     with pytest.raises(ConfigError, match="no symbol TURNS"):
         Firmware.load(tmp_path)
+
+
+def test_the_flashed_image_is_the_one_brain_sim_checks(best_json: Path, tmp_path: Path) -> None:
+    """With a step limit from the maze (episode.steps_per_metre), flash-brain built the config's
+    max_steps while brain-sim ran the maze's limit: the image checked was not the image flashed."""
+    import json
+    import shutil
+
+    from dogbot.brain.emulator import open_brain_sim
+    from dogbot.experiment import Experiment
+    from dogbot.programfile import load_program
+
+    record = json.loads(best_json.read_text())
+    record["config"]["episode"]["steps_per_metre"] = 20
+    folder = tmp_path / "run"
+    folder.mkdir()
+    (folder / "best.json").write_text(json.dumps(record))
+    shutil.copy(best_json.parent / "maze.yaml", folder)
+    built = CliRunner().invoke(main, ["flash-brain", str(folder), "--build-only", "--out", str(tmp_path)])
+    assert built.exit_code == 0, built.output
+    loaded = load_program(str(folder))
+    experiment = Experiment.from_config(loaded.maze_config())
+    limit = experiment.limits(0).max_steps
+    assert limit < loaded.config.episode.max_steps  # the case that differed
+    assert f"step limit {limit} (maze maze1)" in built.output
+    _, _, checked = open_brain_sim(loaded.tree, loaded.record["typing"], experiment, loaded.source)
+    assert (tmp_path / "brain.s19").read_text() == checked.s19
