@@ -232,3 +232,19 @@ def test_set_maze_on_a_run_config_with_a_maze_hash_runs_in_the_new_maze(run_fold
     assert result.exit_code == 0, result.output
     copied = tmp_path / "m2" / yaml.safe_load((tmp_path / "m2" / "config.yaml").read_text())["maze"]
     assert copied.read_bytes() == (REPO / "mazes" / "maze2.yaml").read_bytes()
+
+
+def test_blame_falls_on_what_the_user_gave(tmp_path: Path) -> None:
+    # The config's missing maze is the config's; a family too small is the family file's;
+    # a step limit past the brain's counter is --steps', not the program file's.
+    (tmp_path / "sub").mkdir()
+    config = tmp_path / "sub" / "c3.yaml"
+    config.write_text("maze: nonexist.yaml\n")
+    one_line(invoke("validate", "--program", "FORW", "--config", config), 1,
+             f"Error: {config}: maze: {tmp_path / 'sub' / 'nonexist.yaml'}: no such maze file")
+    family = tmp_path / "fam.yaml"
+    family.write_text("maze: {train: [0, 10], test: [11, 20]}\n")
+    result = invoke("validate", "maze1-wall-follower", "--family", family)
+    assert result.exit_code == 1 and result.output.startswith(f"Error: {family}: maze.test: the family gives only ")
+    one_line(invoke("replay", "maze1-wall-follower", "--port", "brain-sim", "--steps", "70000"), 2,
+             "Error: --steps: 70000: the brain counts up to 65535")

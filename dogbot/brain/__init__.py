@@ -8,3 +8,6 @@ in the ``m68hc11`` emulator against the simulator (``--port brain-sim``), and
 
 BRAIN_SIM_PORT = "brain-sim"
 """``--port`` value that runs the brain image in the emulator."""
+
+BRAIN_MAX_COUNT = 0xFFFF
+"""The largest step limit or dead rule the brain's 16-bit counters hold."""

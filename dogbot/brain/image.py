@@ -18,6 +18,7 @@ from pathlib import Path
 import bincopy
 from deap import gp
 
+from dogbot.brain import BRAIN_MAX_COUNT
 from dogbot.brain.compile import TooLarge, code_size, compile_loose
 from dogbot.episode.runner import EpisodeLimits
 from dogbot.errors import ConfigError
@@ -147,8 +148,9 @@ def build_image(kind: str, program: Table | list[str], limits: EpisodeLimits, *,
     """
     firmware = firmware or Firmware.load()
     for key, value in (("max_steps", limits.max_steps), ("dead_repeats", limits.dead_repeats)):
-        if not 0 < value <= 0xFFFF:
-            raise ConfigError(f"{value}: the brain counts up to 65535", source=source, key=f"config.episode.{key}")
+        if not 0 < value <= BRAIN_MAX_COUNT:
+            raise ConfigError(f"{value}: the brain counts up to {BRAIN_MAX_COUNT}", source=source,
+                              key=f"config.episode.{key}")
     header = limits.max_steps.to_bytes(2, "big") + limits.dead_repeats.to_bytes(2, "big")
     header += bytes([0 if kind == "strict" else 1]) + gait_records()
     assert len(header) == p.D_PROGRAM

@@ -221,10 +221,14 @@ def entry_experiment(config: ExperimentConfig, entry: dict[str, Any]) -> Experim
     return Experiment.from_config(config.with_drawn(entry["mazes"]))
 
 
-def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = SIM, skip: int = 0) -> list[Experiment]:
+def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = SIM, skip: int = 0,
+                         source: str | None = None) -> list[Experiment]:
     """One single-maze experiment per test maze (validation reports each maze), on ``body_kind``;
-    the ``count`` kept test mazes after the first ``skip``."""
-    seeds = held_out_seeds(config, count, skip)
+    the ``count`` kept test mazes after the first ``skip``. ``source``: the family's file, for errors."""
+    try:
+        seeds = held_out_seeds(config, count, skip)
+    except ConfigError as error:
+        raise ConfigError(error.message, source=source or error.source, key=error.key) from None
     return Experiment.from_config(config.with_drawn(seeds), body_kind=body_kind).per_maze()
 
 

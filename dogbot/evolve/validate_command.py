@@ -17,7 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from typing import Any
 
-from dogbot.config import load_config, parse_settings, with_overrides
+from dogbot.config import check_maze_exists, load_config, parse_settings, with_overrides
 from dogbot.errors import UsageError
 from dogbot.evolve import held_out
 from dogbot.evolve.family import held_out_experiments
@@ -68,7 +68,10 @@ def validate_command(
     else:
         assert config_file is not None
         config_path = resolve_config(config_file)
-        loaded = program_from_text(program, load_config(config_path))
+        given = load_config(config_path)
+        if not mazes and given.family is None:
+            check_maze_exists(given, config_path)  # the config's problem, not --program's
+        loaded = program_from_text(program, given)
         label = f"{' '.join(loaded.record['program'])} (with {config_file})"
         config_source, key_prefix = str(config_path), ""
     if loaded.note:
@@ -82,7 +85,8 @@ def validate_command(
     if in_family:  # --maze: those mazes instead
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
-        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes)
+        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes,
+                                           source=str(family) if family is not None else config_source)
     else:
         if test_mazes is not None:
             raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")

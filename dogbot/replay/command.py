@@ -17,9 +17,9 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from dogbot.brain import BRAIN_SIM_PORT
+from dogbot.brain import BRAIN_MAX_COUNT, BRAIN_SIM_PORT
 from dogbot.episode.runner import EpisodeResult
-from dogbot.errors import DogbotError, Interrupted
+from dogbot.errors import DogbotError, Interrupted, UsageError
 from dogbot.experiment import Experiment
 from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.hardware.safety import stop_report
@@ -75,6 +75,9 @@ def replay(
     in its own maze or in ``maze`` (a file or a shipped maze's name)."""
     if out is not None:
         picture_format(out, extra=(".gif",))  # refused before the episode runs, not after
+    if port == BRAIN_SIM_PORT and steps is not None and steps > BRAIN_MAX_COUNT:
+        # The image's step counter, checked here so the option is blamed, not the program's file.
+        raise UsageError(f"{steps}: the brain counts up to {BRAIN_MAX_COUNT}", source="--steps")
     loaded = load_program(spec)
     if loaded.note:
         echo(loaded.note)
