@@ -248,3 +248,25 @@ def test_blame_falls_on_what_the_user_gave(tmp_path: Path) -> None:
     assert result.exit_code == 1 and result.output.startswith(f"Error: {family}: maze.test: the family gives only ")
     one_line(invoke("replay", "maze1-wall-follower", "--port", "brain-sim", "--steps", "70000"), 2,
              "Error: --steps: 70000: the brain counts up to 65535")
+
+
+def test_what_a_user_gives_instead_of_a_missing_maze_is_taken(tmp_path: Path) -> None:
+    # --family and --set maze both replace the config's maze: its missing file is no error then.
+    (tmp_path / "sub").mkdir()
+    config = tmp_path / "sub" / "c3.yaml"
+    config.write_text("maze: nonexist.yaml\n")
+    by_family = invoke("validate", "--program", "FORW", "--config", config, "--family", "generalist",
+                       "--mazes", "1", "--trials", "2")
+    assert by_family.exit_code == 0 and "fails validation" in by_family.output, by_family.output
+    by_set = invoke("validate", "--program", "FORW", "--config", config, "--set", "maze=maze2", "--trials", "2")
+    assert by_set.exit_code == 0 and "maze2: 0/2 reach the goal" in by_set.output, by_set.output
+
+
+def test_a_record_family_too_small_names_the_key_inside_the_record(run_folder: Path, tmp_path: Path) -> None:
+    record = json.loads((run_folder / "best.json").read_text())
+    record["config"]["maze"] = {"train": [0, 10], "test": [11, 20], "drawn": [0]}
+    record["config"]["maze_sha256"] = None
+    damaged = tmp_path / "best.json"
+    damaged.write_text(json.dumps(record))
+    result = invoke("validate", damaged, "--mazes", "20", "--trials", "1")
+    assert result.exit_code == 1 and result.output.startswith(f"Error: {damaged}: config.maze.test: "), result.output

@@ -40,12 +40,16 @@ def flash_brain(spec: str, port: str | None, baud: int, *, build_only: bool = Fa
     the one flashed (with ``episode.steps_per_metre`` the limit depends on the maze)."""
     loaded = load_program(spec)
     firmware_dir = images_dir if images_dir is not None else build.SHIPPED_DIR
-    experiment = Experiment.from_config(loaded.maze_config([maze] if maze else []), loaded.file, "config.")
-    limits = experiment.limits(0)
+    if maze is None and loaded.config.episode.steps_per_metre is None:
+        # The limit is the config's alone: no maze file needed (a best.json copied on its own flashes).
+        limits, where = loaded.config.episode.limits(), "episode.max_steps"
+    else:
+        experiment = Experiment.from_config(loaded.maze_config([maze] if maze else []), loaded.file, "config.")
+        limits, where = experiment.limits(0), f"maze {experiment.mazes[0].name}"
     image = image_for_tree(loaded.tree, loaded.record["typing"], limits,
                            source=loaded.source, firmware=Firmware.load(firmware_dir))
     say(brain_image_line(image))
-    say(f"step limit {limits.max_steps} (maze {experiment.mazes[0].name}); dead after {limits.dead_repeats} repeats")
+    say(f"step limit {limits.max_steps} ({where}); dead after {limits.dead_repeats} repeats")
     if build_only:
         if out is None:
             raise UsageError("--build-only needs --out DIR")

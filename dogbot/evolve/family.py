@@ -222,13 +222,15 @@ def entry_experiment(config: ExperimentConfig, entry: dict[str, Any]) -> Experim
 
 
 def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = SIM, skip: int = 0,
-                         source: str | None = None) -> list[Experiment]:
+                         source: str | None = None, key_prefix: str = "") -> list[Experiment]:
     """One single-maze experiment per test maze (validation reports each maze), on ``body_kind``;
-    the ``count`` kept test mazes after the first ``skip``. ``source``: the family's file, for errors."""
+    the ``count`` kept test mazes after the first ``skip``. ``source`` and ``key_prefix``: where
+    the family was written (a config file, or ``config.`` inside a record), for errors."""
     try:
         seeds = held_out_seeds(config, count, skip)
     except ConfigError as error:
-        raise ConfigError(error.message, source=source or error.source, key=error.key) from None
+        key = f"{key_prefix}{error.key}" if error.key else None
+        raise ConfigError(error.message, source=source or error.source, key=key) from None
     return Experiment.from_config(config.with_drawn(seeds), body_kind=body_kind).per_maze()
 
 

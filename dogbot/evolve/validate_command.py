@@ -69,7 +69,7 @@ def validate_command(
         assert config_file is not None
         config_path = resolve_config(config_file)
         given = load_config(config_path)
-        if not mazes and given.family is None:
+        if not mazes and family is None and given.family is None and not _sets_maze(settings):
             check_maze_exists(given, config_path)  # the config's problem, not --program's
         loaded = program_from_text(program, given)
         label = f"{' '.join(loaded.record['program'])} (with {config_file})"
@@ -86,13 +86,15 @@ def validate_command(
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
         experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes,
-                                           source=str(family) if family is not None else config_source)
+                                           source=str(family) if family is not None else config_source,
+                                           key_prefix="" if family is not None else key_prefix)
     else:
         if test_mazes is not None:
             raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")
         if skip_mazes:
             raise UsageError("skips a maze family's test mazes: give --family CONFIG", source="--skip-mazes")
-        config = loaded.maze_config(mazes)
+        # --set maze=... replaces the maze as --maze does: the record's own maze file is not needed.
+        config = loaded.config if "maze" in overrides and not mazes else loaded.maze_config(mazes)
         config = with_overrides(config, overrides, "--set") if overrides else config
         # Every maze, each on its own.
         experiments = Experiment.from_config(config, config_source, key_prefix, body_kind).per_maze()
@@ -161,3 +163,8 @@ def fan_panels(mazes: Sequence[Maze], result: ValidationResult) -> list[FanPanel
                  result.mazes[m].successes, result.mazes[m].trials, result.mazes[m].interval)
         for m, maze in enumerate(mazes)
     ]
+
+
+def _sets_maze(settings: Sequence[str]) -> bool:
+    """Whether ``--set maze=...`` replaces the config's maze (then its own file need not exist)."""
+    return "maze" in parse_settings(settings)

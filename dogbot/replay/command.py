@@ -75,15 +75,16 @@ def replay(
     in its own maze or in ``maze`` (a file or a shipped maze's name)."""
     if out is not None:
         picture_format(out, extra=(".gif",))  # refused before the episode runs, not after
-    if port == BRAIN_SIM_PORT and steps is not None and steps > BRAIN_MAX_COUNT:
-        # The image's step counter, checked here so the option is blamed, not the program's file.
-        raise UsageError(f"{steps}: the brain counts up to {BRAIN_MAX_COUNT}", source="--steps")
     loaded = load_program(spec)
     if loaded.note:
         echo(loaded.note)
     on_twin = port == TWIN
     experiment = _experiment(loaded.maze_config([maze] if maze else []), steps, loaded.file, "config.",
                              TWIN if on_twin else SIM)
+    if port == BRAIN_SIM_PORT and steps is not None and experiment.limits(0).max_steps > BRAIN_MAX_COUNT:
+        # The image's step counter: blame the option that set it, not the program's file. (With
+        # episode.steps_per_metre the maze may bring the limit under --steps.)
+        raise UsageError(f"{steps}: the brain counts up to {BRAIN_MAX_COUNT}", source="--steps")
     controller = EchoingController(controller_for(behaviour_key(loaded.tree, loaded.record["typing"])), echo)
     stored_seed = loaded.record.get("seed")
     seed = stored_seed if seed is None else seed

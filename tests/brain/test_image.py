@@ -166,3 +166,27 @@ def test_the_flashed_image_is_the_one_brain_sim_checks(best_json: Path, tmp_path
     assert f"step limit {limit} (maze maze1)" in built.output
     _, _, checked = open_brain_sim(loaded.tree, loaded.record["typing"], experiment, loaded.source)
     assert (tmp_path / "brain.s19").read_text() == checked.s19
+
+
+def test_a_best_json_copied_alone_still_builds_when_its_limit_needs_no_maze(best_json: Path, tmp_path: Path) -> None:
+    import shutil
+
+    lone = tmp_path / "lone"
+    lone.mkdir()
+    shutil.copy(best_json, lone / "best.json")  # no maze.yaml beside it
+    built = CliRunner().invoke(main, ["flash-brain", str(lone), "--build-only", "--out", str(tmp_path)])
+    assert built.exit_code == 0, built.output
+    assert "step limit 100 (episode.max_steps)" in built.output
+
+
+def test_brain_sim_takes_a_large_steps_when_the_maze_brings_the_limit_under_the_counter(best_json: Path,
+                                                                                        tmp_path: Path) -> None:
+    import json
+    import shutil
+
+    record = json.loads(best_json.read_text())
+    record["config"]["episode"]["steps_per_metre"] = 20  # the limit: 20 per metre of shortest path
+    (tmp_path / "best.json").write_text(json.dumps(record))
+    shutil.copy(best_json.parent / "maze.yaml", tmp_path)
+    result = CliRunner().invoke(main, ["replay", str(tmp_path), "--port", "brain-sim", "--steps", "70000"])
+    assert result.exit_code == 0, result.output

@@ -144,3 +144,11 @@ def test_a_file_of_comments_and_a_header_is_not_taken_for_measurements(tmp_path:
     csv = tmp_path / "obs.csv"
     csv.write_text("# robot 2, new feet\n\nbehaviour,x0,y0,heading0,x1,y1,heading1\n")
     assert measure("sim", csv, ["LEFT"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT) == 2
+
+
+@pytest.mark.parametrize("text", ["", "# robot 2, new feet\n"])
+def test_a_file_without_a_header_gets_one_before_the_rows(tmp_path: Path, text: str) -> None:
+    csv = tmp_path / "obs.csv"
+    csv.write_text(text)
+    assert measure("sim", csv, ["FORW"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT) == 2
+    assert len(read_observations(csv)) == 2
