@@ -107,12 +107,12 @@ class LoadedProgram:
     config: ExperimentConfig  # with the maze path resolved next to the record
     source: str
     note: str | None = None  # one line for the user, e.g. about an older record
+    entry: int | None = None  # the N of a ``FILE#N`` source (split_spec read it)
 
     @property
     def file(self) -> str:
         """The record's file: ``source`` without its ``#N`` (a "#" in the file's own name stays)."""
-        name, sep, number = self.source.rpartition("#")
-        return name if sep and re.fullmatch(r"[0-9]+", number) and not Path(self.source).exists() else self.source
+        return self.source if self.entry is None else self.source.removesuffix(f"#{self.entry}")
 
     def maze_config(self, mazes: Sequence[str | Path] = ()) -> ExperimentConfig:
         """The config to run the program with: in ``mazes`` (files or shipped names), or in the
@@ -270,7 +270,7 @@ def load_program(spec: str | Path) -> LoadedProgram:
     prefix, record = _entry(path, records, index or 0)
     tree, config = _parse_record(path, prefix, record, None)
     source = str(path) + (f"#{index}" if index is not None else "")  # a run folder: its best.json
-    return LoadedProgram(record, tree, config, source, old_record_note(source, record))
+    return LoadedProgram(record, tree, config, source, old_record_note(source, record), index)
 
 
 def program_from_text(text: str, config: ExperimentConfig, source: str = "--program") -> LoadedProgram:

@@ -146,10 +146,19 @@ def draw_seeds(config: ExperimentConfig, rng: np.random.Generator, count: int, s
             raise _give_up(config, len(chosen), count, tried, f"maze.{split}")
         seed = int(rng.integers(first, last, endpoint=True))
         tried += 1
-        if family.draw_key(seed) not in taken and in_split(config, seed, split):
+        if _takes(config, seed, split, taken):
             chosen.append(seed)
-            taken.add(family.draw_key(seed))
     return chosen
+
+
+def _takes(config: ExperimentConfig, seed: int, split: str, taken: set[str]) -> bool:
+    """Whether maze ``seed`` serves ``split`` with a layout (or, under the seed split, a seed)
+    not in ``taken``; if so it is added there. Draws and test mazes take each once."""
+    key = _family(config).draw_key(seed)
+    if key in taken or not in_split(config, seed, split):
+        return False
+    taken.add(key)
+    return True
 
 
 def generation_seeds(config: ExperimentConfig, generation: int) -> list[int]:
@@ -171,9 +180,8 @@ def held_out_seeds(config: ExperimentConfig, count: int, skip: int = 0) -> list[
     while len(chosen) < wanted:
         if seed > last or seed - first >= DRAWS_PER_MAZE * wanted:
             raise _give_up(config, len(chosen), wanted, seed - first, "maze.test")
-        if family.draw_key(seed) not in taken and in_split(config, seed, "test"):
+        if _takes(config, seed, "test", taken):
             chosen.append(seed)
-            taken.add(family.draw_key(seed))
         seed += 1
     return chosen[skip:]
 

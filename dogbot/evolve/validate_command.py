@@ -61,6 +61,7 @@ def validate_command(
         raise UsageError("writes into a run's best.json: give BEST, not --program", source="--record")
     if out is not None:
         picture_format(out)  # refused before the episodes run, not after
+    overrides = parse_settings(settings)
     if program is None:
         assert spec is not None
         loaded = load_program(spec)
@@ -69,19 +70,18 @@ def validate_command(
         assert config_file is not None
         config_path = resolve_config(config_file)
         given = load_config(config_path)
-        if not mazes and family is None and given.family is None and not _sets_maze(settings):
+        if not mazes and family is None and given.family is None and "maze" not in overrides:
             check_maze_exists(given, config_path)  # the config's problem, not --program's
         loaded = program_from_text(program, given)
         label = f"{' '.join(loaded.record['program'])} (with {config_file})"
         config_source, key_prefix = str(config_path), ""
     if loaded.note:
         echo(loaded.note)
-    overrides = parse_settings(settings)
     in_family = family is not None or (loaded.config.family is not None and not mazes)
     if record:
         if not in_family:
             raise UsageError("records a maze family's figures: give --family CONFIG", source="--record")
-        record_file = held_out.check_recordable(loaded.file, loaded.file != loaded.source)
+        record_file = held_out.check_recordable(loaded.file, loaded.entry is not None)
     if in_family:  # --maze: those mazes instead
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
@@ -163,8 +163,3 @@ def fan_panels(mazes: Sequence[Maze], result: ValidationResult) -> list[FanPanel
                  result.mazes[m].successes, result.mazes[m].trials, result.mazes[m].interval)
         for m, maze in enumerate(mazes)
     ]
-
-
-def _sets_maze(settings: Sequence[str]) -> bool:
-    """Whether ``--set maze=...`` replaces the config's maze (then its own file need not exist)."""
-    return "maze" in parse_settings(settings)

@@ -72,12 +72,13 @@ def measure(
 ) -> int:
     """Run ``cycles`` cycles of each behaviour; append one CSV row per cycle. Returns the rows written."""
     path = Path(observations_csv)
-    text = read_text(path) if path.exists() else ",".join(COLUMNS) + "\n"
+    text = read_text(path) if path.exists() else ""
     if text and not text.endswith("\n"):
         text += "\n"  # a hand-edited file without a final newline: new rows start on a line of their own
-    if not content_lines(text):
-        text += ",".join(COLUMNS) + "\n"  # empty, or comments only: the rows need their header
-    if port == SIM_PORT and content_lines(text)[1:]:
+    lines = content_lines(text)
+    if not lines:
+        text += ",".join(COLUMNS) + "\n"  # new, empty, or comments only: the rows need their header
+    if port == SIM_PORT and lines[1:]:
         # Simulated cycles appended to measured ones would be fitted together as one robot.
         raise ConfigError("already holds observations; --port sim records simulated cycles only into a new file",
                           source=path)
