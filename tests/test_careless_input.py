@@ -128,7 +128,8 @@ def test_a_run_folder_without_its_checkpoint_is_not_started_over(run_folder: Pat
 def test_a_damaged_baseline_checkpoint_is_one_line_on_resume(tmp_path: Path, edit, line: str) -> None:
     pytest.importorskip("gymnasium", reason="the gym extra is not installed (pip install 'dogbot[gym]')")
     folder = tmp_path / "q"
-    made = invoke("baseline", "qlearning", "maze1", "--episodes", "30", "--seed", "3", "--out", folder, "-q",
+    # seed 4: a run that ends by its budget (seed 3's solves maze 1 with the shipped gait)
+    made = invoke("baseline", "qlearning", "maze1", "--episodes", "30", "--seed", "4", "--out", folder, "-q",
                   "--set", "evolution.validation.trials=5")
     assert made.exit_code == 0, made.output
     state = json.loads((folder / "checkpoint.json").read_text())

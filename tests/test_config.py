@@ -53,7 +53,7 @@ def test_a_section_given_in_part_keeps_the_other_defaults(tmp_path):
     config = load_config(write(tmp_path, "robot: {gait: {FORW: {turn: -0.16}}}\n"))
     forw, default = config.robot.gait.FORW, load_config(write(tmp_path, "")).robot.gait.FORW
     assert forw.turn == -0.16
-    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (12.0, 1.05, 0.0369)
+    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (12.0, 1.07, 0.0388)
     assert config.robot.gait.BACK == load_config(write(tmp_path, "")).robot.gait.BACK
 
 

@@ -49,10 +49,10 @@ class GaitModel:
 
 SHIPPED_GAIT = GaitModel(
     {
-        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=1.05, turn_sd=0.0369),
-        "BACK": Motion(step=-10.63, turn=0.1159, step_sd=0.91, turn_sd=0.0349),
-        "LEFT": Motion(step=-3.58, turn=0.5432, step_sd=0.87, turn_sd=0.0502),
-        "RIGHT": Motion(step=3.20, turn=-0.5395, step_sd=0.90, turn_sd=0.0542),
+        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=1.07, turn_sd=0.0388),
+        "BACK": Motion(step=-10.56, turn=0.1250, step_sd=0.91, turn_sd=0.0305),
+        "LEFT": Motion(step=-3.88, turn=0.5359, step_sd=0.86, turn_sd=0.0538),
+        "RIGHT": Motion(step=3.48, turn=-0.5347, step_sd=0.94, turn_sd=0.0570),
     }
 )
 """Defaults. FORW's means are the paper's one measurement (12 cm, -0.12306 rad per
@@ -62,9 +62,10 @@ per behaviour on 20 robots (noise seeds: servo offsets, foot friction)::
 
     dogbot twin gaits configs/maze1.yaml --cycles 50 --seeds 20
 
-Measured after the twin's phase fix (docs/twin.md, "One idle frame a phase"). The
-gait before it, which the README's older result tables were made with, is in
-docs/twin.md beside this one; a run folder keeps its own gait in config.yaml.
+Measured after the twin's phase fix and the trim fitted again to it (docs/twin.md,
+"One idle frame a phase" and "The trim fitted again"). The gaits before them, which
+the README's older result tables were made with, are in docs/twin.md beside this one;
+a run folder keeps its own gait in config.yaml.
 
 FORW's spread is the twin's too: the paper says its simulator adds random
 variation but gives no figure. ``dogbot calibrate`` replaces all of it with a

@@ -54,12 +54,13 @@ def test_a_seed_gives_the_same_run(method, tmp_path):
 
 @pytest.mark.parametrize(("method", "config"), [("random", "maze1"), ("qlearning", "maze1"), ("qlearning", "all-mazes")])
 def test_a_stopped_run_resumes_exactly(method, config, tmp_path):
-    whole = run(method, tmp_path / "whole", config=config)
+    # seed 4: runs of more than one round with the shipped gait (seed 3's Q-learning solves maze 1 in its first)
+    whole = run(method, tmp_path / "whole", seed=4, config=config)
 
     def stop_after_the_first_round(state, row):
         raise KeyboardInterrupt
 
-    handle = prepare(method, config, episodes=BUDGETS[method], seed=3, out=tmp_path / "cut", overrides=CUT)
+    handle = prepare(method, config, episodes=BUDGETS[method], seed=4, out=tmp_path / "cut", overrides=CUT)
     with pytest.raises(KeyboardInterrupt):
         advance(handle, stop_after_the_first_round)
     stopped = outcome(tmp_path / "cut")
@@ -104,7 +105,7 @@ def test_ctrl_c_while_a_round_is_screened_does_not_count_the_round_twice(monkeyp
     run plays the round again, and must end as the run that was never stopped."""
     from dogbot.evolve.robustness import StoppingRule
 
-    whole = run("random", tmp_path / "whole", seed=6)  # seed 6: a table of round 1 reaches the goal
+    whole = run("random", tmp_path / "whole", seed=7)  # seed 7: a table of round 1 reaches the goal
     real, calls = StoppingRule.screen, []
 
     def interrupted_once(self, state, key, generation):
@@ -114,7 +115,7 @@ def test_ctrl_c_while_a_round_is_screened_does_not_count_the_round_twice(monkeyp
         return real(self, state, key, generation)
 
     monkeypatch.setattr(StoppingRule, "screen", interrupted_once)
-    handle = prepare("random", "maze1", episodes=BUDGETS["random"], seed=6, out=tmp_path / "cut", overrides=CUT)
+    handle = prepare("random", "maze1", episodes=BUDGETS["random"], seed=7, out=tmp_path / "cut", overrides=CUT)
     with pytest.raises(KeyboardInterrupt):
         advance(handle)
     assert calls, "no candidate was screened: the test needs a seed whose tables reach the goal"
@@ -266,15 +267,15 @@ def test_ctrl_c_in_the_final_validation_leaves_the_run_finished_and_resumable(mo
     import dogbot.baseline.run as baseline_run
     from dogbot.baseline.state import can_resume, load
 
-    # (seed 5: a run that ends by its budget, not solved, with the shipped gait)
-    advance(prepare("qlearning", "maze1", episodes=105, seed=5, out=tmp_path / "whole", overrides=CUT))
+    # (seed 4: a run that ends by its budget, not solved, with the shipped gait)
+    advance(prepare("qlearning", "maze1", episodes=105, seed=4, out=tmp_path / "whole", overrides=CUT))
 
     def interrupted(handle):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(baseline_run, "_validate_best", interrupted)
     with pytest.raises(KeyboardInterrupt):
-        advance(prepare("qlearning", "maze1", episodes=105, seed=5, out=tmp_path / "cut", overrides=CUT))
+        advance(prepare("qlearning", "maze1", episodes=105, seed=4, out=tmp_path / "cut", overrides=CUT))
     state = load(tmp_path / "cut" / "checkpoint.json")
     assert (state.finished, state.episodes) == ("budget", 103)
     assert can_resume(dataclasses.replace(state, method="ppo"))

@@ -18,10 +18,13 @@ from ..support.runs import run
 from .conftest import write_config
 
 # FORW drifts right on a 1 m arc: programs pass through this goal in about half
-# their episodes, so many reach it in their one evolution trial by luck.
+# their episodes, so many reach it in their one evolution trial by luck. The walls
+# are 10 m away, and each behaviour walks in a circle under 2 m across, so no sensor
+# ever fires and no program can do better than luck. (In a 400 x 240 box, "BACK
+# until the rear bar touches, then LEFT" reached the goal in every episode.)
 ARC_MAZE = (
-    "name: arc\ndescription: goal on the drift arc's edge\nbounds: [400, 240]\nwalls: []\n"
-    "start: {x: 40, y: 120, heading: 0}\ngoal: {x: 140, y: 95, radius: 25}\n"
+    "name: arc\ndescription: goal on the drift arc's edge\nbounds: [2000, 2000]\nwalls: []\n"
+    "start: {x: 1000, y: 1000, heading: 0}\ngoal: {x: 1100, y: 975, radius: 25}\n"
 )
 
 
@@ -69,9 +72,9 @@ def test_the_stopping_rule_is_deterministic_under_resume(arc_config, tmp_path):
 
     ev = evolution(arc_config)
     part = ev.initial_state()
-    for _ in range(3):
+    while not part.validated:  # stop once screening has begun, with generations left
         ev.step(part)
-    assert part.validated and not part.finished
+    assert not part.finished
     checkpoint.save(tmp_path / "checkpoint.json", part)
     resumed = checkpoint.load(tmp_path / "checkpoint.json")
     ev = evolution(arc_config)  # a fresh process would start from nothing but the file
