@@ -59,6 +59,9 @@ evolution:
   trials: 3
   memory: true
   validation: {trials: 10, mazes: 40, min_rate: 1.0, min_mazes: 0.95}
+  # An unsolved run's best: of its training best and hall of fame, the one that
+  # did best in the 40 gate mazes (400 episodes), not in its few training trials.
+  best_by: validation
 selection:
   method: lexicase
   rank: success

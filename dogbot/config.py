@@ -178,6 +178,9 @@ class EvolutionConfig(Schema):
     stop_on_success: bool = True
     confirm_trials: int = Field(0, ge=0, le=MAX_TRIALS)
     validation: ValidationConfig = ValidationConfig()
+    # An unsolved run's best: the paper's, ranked in training, or the record (the best
+    # or a hall-of-fame entry) that did best in validation (dogbot.evolve.robustness).
+    best_by: Literal["training", "validation"] = "training"
 
     @model_validator(mode="after")
     def _goal_trials_at_least_trials(self) -> "EvolutionConfig":

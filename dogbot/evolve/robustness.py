@@ -8,6 +8,8 @@ kept in the checkpoint (``RunState.validated``) so that a resumed run makes the
 same decisions. When the run ends, the best program and every hall-of-fame
 entry get a full ``validation`` block. A maze family's share of test mazes
 (``min_mazes``, None for mazes from files: every maze must pass) goes with it.
+With ``evolution.best_by: validation`` an unsolved run's best is then the one of
+those records that did best in its validation (``best_by_validation``).
 """
 
 from __future__ import annotations
@@ -82,4 +84,33 @@ def validate_records(
         known[tuple(key_json(key))] = result.to_json(settings.min_rate, min_mazes)  # type: ignore[arg-type]
     for entry, key in zip(entries, keys):
         entry["validation"] = known[tuple(key_json(key))]  # type: ignore[arg-type]
+    return True
+
+
+def validation_rank(block: dict[str, Any]) -> tuple[bool, int, float]:
+    """Larger is better: passed, then the mazes passed (at the block's own ``min_rate``),
+    then the share of all validation episodes that reached the goal."""
+    min_rate = block.get("min_rate", 1.0)
+    return (bool(block.get("passed")), sum(m["rate"] >= min_rate for m in block["mazes"]), block["rate"])
+
+
+def best_by_validation(state: RunState) -> bool:
+    """Make an unsolved run's best the validated record (its best or a hall-of-fame entry)
+    with the highest ``validation_rank``; the training best wins ties. Returns whether the
+    best changed. A solved run keeps its winner.
+
+    Why: a record's training figures rest on a few trials in the mazes of its generations
+    (the generalist: 6 episodes in 2 mazes), its validation on many more in mazes it never
+    trained on (400 in 40), so validation tells programs apart far better. This is choosing
+    on the validation mazes, so a program's figure in them is no longer unbiased: report it
+    in mazes after them (``dogbot validate --skip-mazes``)."""
+    if state.solved is not None or state.best is None:
+        return False
+    records = [state.best, *state.hall_of_fame]
+    if any("validation" not in r for r in records):
+        return False
+    chosen = max(records, key=lambda r: validation_rank(r["validation"]))  # the first of equals
+    if chosen is state.best:
+        return False
+    state.best = {k: v for k, v in chosen.items() if k != "key"}  # a best entry has no key
     return True

@@ -19,7 +19,7 @@ from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.family import entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
-from dogbot.evolve.robustness import validate_records
+from dogbot.evolve.robustness import best_by_validation, validate_records
 from dogbot.evolve.validation import Progress
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
@@ -243,9 +243,13 @@ def advance(
         # Every record carries its validation; a resume after this point has nothing to redo.
         local = workers or handle.config.evaluation.workers or default_workers()
         started = time.perf_counter()
-        if validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,
-                            evolution.key_of, local, validating, evolution.min_mazes):
+        changed = validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,
+                                   evolution.key_of, local, validating, evolution.min_mazes)
+        if changed:
             handle.validation_s = time.perf_counter() - started
+        if handle.config.evolution.best_by == "validation":
+            changed = best_by_validation(state) or changed
+        if changed:
             handle.folder.save(state, handle.config, experiment.maze)
     finish(handle)
     return state

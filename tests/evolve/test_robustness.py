@@ -9,13 +9,14 @@ from dogbot.config import load_config
 from dogbot.evolve import checkpoint
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool
-from dogbot.evolve.robustness import key_from_json
+from dogbot.evolve.checkpoint import RunState
+from dogbot.evolve.robustness import best_by_validation, key_from_json, validation_rank
 from dogbot.experiment import Experiment
 from dogbot.programfile import load_program
 
 from ..support.runs import best_record as best
 from ..support.runs import run
-from .conftest import write_config
+from .conftest import REPO, write_config
 
 # FORW drifts right on a 1 m arc: programs pass through this goal in about half
 # their episodes, so many reach it in their one evolution trial by luck. The walls
@@ -120,3 +121,40 @@ def test_old_records_load_with_a_one_line_note(small_config, tmp_path):
     assert loaded.note is not None and "\n" not in loaded.note
     assert "schema version 1" in loaded.note and "dogbot validate" in loaded.note
     assert load_program(tmp_path / "run" / "best.json").note is None
+
+
+def test_best_by_validation_makes_the_best_validated_record_the_best(tmp_path):
+    # Runs that never stop on success end unsolved, whatever they find. Seed 2: one whose
+    # hall of fame holds a better-validated record than its training best.
+    settings = dict(seed=2, maze=str(REPO / "mazes" / "maze3.yaml"), evolution__stop_on_success=False,
+                    gp={"population": 40, "parents": 20, "offspring": 40, "elite": 3})
+    (tmp_path / "t").mkdir()
+    (tmp_path / "v").mkdir()
+    by_training = run(write_config(tmp_path / "t", **settings), tmp_path / "t" / "run")
+    by_validation = run(write_config(tmp_path / "v", evolution__best_by="validation", **settings), tmp_path / "v" / "run")
+    assert by_training.finished == by_validation.finished == "generations" and by_training.solved is None
+    # The same search: only the choice of its best differs.
+    assert by_training.hall_of_fame == by_validation.hall_of_fame
+    ranks = [validation_rank(e["validation"]) for e in by_training.hall_of_fame]
+    assert max(ranks) > validation_rank(by_training.best["validation"])  # the rule has a choice to make here
+    chosen = by_training.hall_of_fame[ranks.index(max(ranks))]
+    assert by_validation.best["program"] == chosen["program"] and "key" not in by_validation.best
+    assert best(tmp_path / "v" / "run")["program"] == chosen["program"]
+    # A resume of the finished run has nothing to change.
+    again = run(None, tmp_path / "v" / "run", resume=tmp_path / "v" / "run")
+    assert again.best == by_validation.best
+
+
+def test_best_by_validation_keeps_a_solved_runs_winner_and_ranks_passing_first():
+    state = RunState.__new__(RunState)
+    passing = {"passed": True, "min_rate": 0.9, "rate": 0.9, "mazes": [{"rate": 0.9}]}
+    failing = {"passed": False, "min_rate": 0.9, "rate": 0.95, "mazes": [{"rate": 0.95}, {"rate": 0.5}]}
+    assert validation_rank(passing) > validation_rank(failing)
+    state.best, state.solved = {"program": ["FORW"], "validation": passing}, None
+    state.hall_of_fame = [{"program": ["LEFT"], "key": ["tokens", "LEFT"], "validation": failing}]
+    assert not best_by_validation(state) and state.best["program"] == ["FORW"]
+    state.best, state.hall_of_fame[0]["validation"] = {"program": ["FORW"], "validation": failing}, passing
+    state.solved = dict(state.best)
+    assert not best_by_validation(state)  # a solved run's winner stays
+    state.solved = None
+    assert best_by_validation(state) and state.best == {"program": ["LEFT"], "validation": passing}
