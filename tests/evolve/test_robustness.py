@@ -9,7 +9,6 @@ from dogbot.config import load_config
 from dogbot.evolve import checkpoint
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool
-from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.robustness import best_by_validation, key_from_json, validation_rank
 from dogbot.experiment import Experiment
 from dogbot.programfile import load_program
@@ -146,7 +145,7 @@ def test_best_by_validation_makes_the_best_validated_record_the_best(tmp_path):
 
 
 def test_best_by_validation_keeps_a_solved_runs_winner_and_ranks_passing_first():
-    state = RunState.__new__(RunState)
+    state = checkpoint.RunState.__new__(checkpoint.RunState)
     passing = {"passed": True, "min_rate": 0.9, "rate": 0.9, "mazes": [{"rate": 0.9}]}
     failing = {"passed": False, "min_rate": 0.9, "rate": 0.95, "mazes": [{"rate": 0.95}, {"rate": 0.5}]}
     assert validation_rank(passing) > validation_rank(failing)
