@@ -7,6 +7,7 @@ BACK)`` is 2, and the paper's "four layers" is ``init_depth: [2, 4]``.
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Sequence
 from pathlib import Path
@@ -29,16 +30,18 @@ from dogbot.limits import (
 )
 from dogbot.maze.family import MazeFamily
 from dogbot.resources import resolve_maze
-from dogbot.sim.gait import SHIPPED_GAIT, GaitModel, Motion
+from dogbot.sim.gait import MAX_SUBSTEP_TRAVEL, SHIPPED_GAIT, GaitModel, Motion, cycle_travel
 from dogbot.twin.settings import TwinSettings
+from dogbot.vocabulary import ACTIONS
 from dogbot.validation import SHA256_PATTERN, Schema, config_error_from, describe, read_yaml, unreadable_value
 
 
 class MotionConfig(Schema):
-    step: float
-    turn: float
-    step_sd: float = Field(0.0, ge=0)
-    turn_sd: float = Field(0.0, ge=0)
+    # allow_inf_nan=False: a NaN would pass every bound below (each comparison is False).
+    step: float = Field(allow_inf_nan=False)
+    turn: float = Field(allow_inf_nan=False)
+    step_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
+    turn_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
 
 
 def _shipped_motion(action: str) -> MotionConfig:
@@ -63,12 +66,32 @@ class RandomizeConfig(Schema):
     turn: float = Field(0.0, ge=0, lt=1)
 
 
+MAX_SUBSTEPS = 200
+"""robot.substeps: physics steps per gait cycle."""
+
+
 class RobotConfig(Schema):
     gait: GaitConfig = GaitConfig()
     distribution: Literal["normal", "uniform"] = "normal"
-    substeps: int = Field(8, ge=1, le=200)
+    substeps: int = Field(8, ge=1, le=MAX_SUBSTEPS)
     cycle_seconds: float = Field(0.8, gt=0)
     randomize: RandomizeConfig | None = None
+
+    @model_validator(mode="after")
+    def _no_step_through_walls(self) -> "RobotConfig":
+        envelope = self.randomize or RandomizeConfig()
+        for name in ACTIONS:
+            travel = cycle_travel(getattr(self.gait, name), self.distribution, 1 + envelope.step, 1 + envelope.turn)
+            if travel <= MAX_SUBSTEP_TRAVEL * self.substeps:
+                continue
+            need = math.ceil(travel / MAX_SUBSTEP_TRAVEL)
+            cure = f"raise substeps to {need} or shorten the gait" if need <= MAX_SUBSTEPS else "shorten the gait"
+            raise ValueError(
+                f"gait.{name}: a cycle can move the robot up to {travel:.3g} cm, "
+                f"{travel / self.substeps:.3g} cm a substep (substeps: {self.substeps}); above "
+                f"{MAX_SUBSTEP_TRAVEL:g} cm a substep the contact solver lets the robot through walls: {cure}"
+            )
+        return self
 
     def gait_model(self) -> GaitModel:
         motions = {

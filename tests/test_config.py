@@ -57,6 +57,36 @@ def test_a_section_given_in_part_keeps_the_other_defaults(tmp_path):
     assert config.robot.gait.BACK == load_config(write(tmp_path, "")).robot.gait.BACK
 
 
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        # The shipped gait needs 3 substeps: FORW's 12 cm, 6 sd of noise and the drift's arc make 26.6 cm.
+        ("robot: {substeps: 1}\n", "gait.FORW: a cycle can move the robot up to 26.6 cm, 26.6 cm a substep "
+         "(substeps: 1); above 10 cm a substep the contact solver lets the robot through walls: "
+         "raise substeps to 3 or shorten the gait"),
+        # The per-episode envelope counts: FORW's mean step may be 1.9 x 40 cm.
+        ("robot: {substeps: 9, randomize: {step: 0.9}, gait: {FORW: {step: 40.0}}}\n", "raise substeps to 10"),
+        ("robot: {gait: {LEFT: {turn_sd: 5.0}}}\n", "gait.LEFT: a cycle can move the robot up to 714 cm"),
+        ("robot: {gait: {BACK: {step: -1.0e+200}}}\n", "walls: shorten the gait"),
+    ],
+)
+def test_a_gait_too_fast_for_the_contact_solver_is_refused(tmp_path, text, message):
+    with pytest.raises(ConfigError) as caught:
+        load_config(write(tmp_path, text))
+    assert caught.value.key == "robot"
+    assert message in caught.value.message
+
+
+def test_a_gait_value_must_be_finite(tmp_path):
+    with pytest.raises(ConfigError) as caught:
+        load_config(write(tmp_path, "robot: {gait: {FORW: {turn: .nan}}}\n"))
+    assert (caught.value.key, caught.value.message) == ("robot.gait.FORW.turn", "must be a finite number, got a number (nan)")
+
+
+def test_the_shipped_gait_fits_three_substeps(tmp_path):
+    assert load_config(write(tmp_path, "robot: {substeps: 3}\n")).robot.substeps == 3
+
+
 def test_cli_bad_config_is_one_line_exit_1(tmp_path):
     path = write(tmp_path, "gp: {offspring: -3}\n")
     result = CliRunner().invoke(main, ["evolve", str(path), "--out", str(tmp_path / "run")])

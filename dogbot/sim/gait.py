@@ -15,7 +15,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from dogbot import robot
 from dogbot.vocabulary import ACTIONS
+
+NOISE_REACH = {"normal": 6.0, "uniform": math.sqrt(3.0)}
+"""How far a unit noise value of each distribution reaches, in standard deviations:
+all of a uniform draw; a normal draw goes beyond 6 about once in 500 million."""
+
+MAX_SUBSTEP_TRAVEL = 10.0
+"""The farthest (cm) any point of the robot may move in one physics step (the
+config refuses a gait that could go farther). pymunk resolves a contact by
+pushing the bodies apart the short way, so a hull that gets deep enough into a
+wall in one step comes out on its far side. With 2 cm walls, driving or spinning
+into one at 15 cm a step leaves the robot on its side and 20 cm takes it
+through (tests/sim/test_simulator.py, with the limit set to each); 10 keeps a margin."""
 
 
 @dataclass(frozen=True)
@@ -45,6 +58,16 @@ class GaitModel:
         """The cycle's (step, turn) for unit noise values ``z_step`` and ``z_turn``."""
         m = self.motions[action]
         return m.step + m.step_sd * z_step, m.turn + m.turn_sd * z_turn
+
+
+def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, turn_scale: float = 1.0) -> float:
+    """The farthest any point of the robot can move in one cycle of ``motion`` (cm):
+    the step plus the turn's arc at the robot's reach, each at its mean (scaled by
+    the per-episode envelope, at most ``1 + randomize``) plus its noise's reach."""
+    reach = NOISE_REACH[distribution]
+    step = abs(motion.step) * step_scale + reach * motion.step_sd
+    turn = abs(motion.turn) * turn_scale + reach * motion.turn_sd
+    return step + robot.REACH * turn
 
 
 SHIPPED_GAIT = GaitModel(

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from dogbot import robot
-from dogbot.sim.gait import SHIPPED_GAIT
+from dogbot.sim.gait import MAX_SUBSTEP_TRAVEL, SHIPPED_GAIT, GaitModel, Motion, cycle_travel
 from dogbot.sim.simulator import MazeSim
 from dogbot.vocabulary import ACTIONS, SENSORS
 
@@ -128,3 +128,28 @@ def test_garbage_collecting_an_old_episode_does_not_touch_the_new_ones_sensors(e
     finally:
         gc.enable()
     assert got == expected
+
+
+@pytest.mark.parametrize("substeps", [1, 2, 8])
+@pytest.mark.parametrize("action", ["FORW", "BACK", "LEFT"])
+@pytest.mark.parametrize("degrees", [0, 35, 70])
+def test_no_gait_the_config_accepts_passes_through_a_wall(substeps, action, degrees):
+    """At the config's limit (MAX_SUBSTEP_TRAVEL a substep, the farthest any config
+    may ask for), driving or spinning into a 2 cm wall leaves the robot on its side."""
+    limit = MAX_SUBSTEP_TRAVEL * substeps  # what cycle_travel may reach for this many substeps
+    motions = {
+        "FORW": Motion(limit, 0.0),
+        "BACK": Motion(-limit, 0.0),
+        "LEFT": Motion(0.0, limit / robot.REACH),
+        "RIGHT": Motion(0.0, -limit / robot.REACH),
+    }
+    gait = GaitModel(motions)
+    assert cycle_travel(motions[action], gait.distribution) == pytest.approx(limit)
+    # The wall is at x = 200; the robot faces it (its tail, for BACK), or stands beside it to spin.
+    heading = math.radians(degrees) + (math.pi if action == "BACK" else 0.0)
+    x = 200.0 - robot.HALF_W - 2.0 if action == "LEFT" else 150.0
+    sim = MazeSim(box_maze(heading, x=x, y=200.0, walls=[(200.0, 0.0, 200.0, 400.0)]), gait, substeps=substeps)
+    sim.reset(seed=0)
+    for _ in range(25):
+        obs = sim.step(action)
+        assert obs.x < 200.0 - robot.HALF_W + 1.0, (obs.x, obs.y)
