@@ -26,12 +26,13 @@ import statistics
 from dataclasses import dataclass
 from pathlib import Path
 
+import pydantic
 import yaml
 
 from dogbot.atomic import write_text
 from dogbot.config import RobotConfig
 from dogbot.errors import ConfigError
-from dogbot.validation import read_text
+from dogbot.validation import config_error_from, read_text
 from dogbot.vocabulary import ACTIONS
 
 COLUMNS = ("behaviour", "x0", "y0", "heading0", "x1", "y1", "heading1")
@@ -169,7 +170,10 @@ def robot_block(fits: list[BehaviourFit], source: str, *, made_by: str = "dogbot
             f"      turn_sd: {f.turn.sd:.6f}  # +- {f.turn.sd_se:.6f}",
         ]
     text = "\n".join(lines) + "\n"
-    RobotConfig.model_validate(yaml.safe_load(text)["robot"])  # never write a block the config rejects
+    try:  # never write a block the config rejects
+        RobotConfig.model_validate(yaml.safe_load(text)["robot"])
+    except pydantic.ValidationError as error:  # a gait too fast to simulate
+        raise ConfigError(f"the fitted gait is refused: {config_error_from(error, source).message}", source=source) from None
     return text
 
 
@@ -191,7 +195,10 @@ def calibrate(observations_csv: str | Path, out: str | Path | None = None, *, ra
     Returns the fits, the YAML block and the summary lines."""
     observations = read_observations(observations_csv, radians=radians)
     fits = fit(observations, observations_csv)
-    block = robot_block(fits, Path(observations_csv).name)
+    try:
+        block = robot_block(fits, Path(observations_csv).name)
+    except ConfigError as error:  # most likely poses measured in mm
+        raise ConfigError(f"{error.message}; are the poses in cm?", source=observations_csv) from None
     if out is not None:
         write_text(out, block)
     return fits, block, summary(fits)

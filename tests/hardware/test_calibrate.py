@@ -123,6 +123,9 @@ def test_radians_flag(tmp_path: Path) -> None:
         # Each pose is finite, but the step between them overflows.
         (HEADER + "\nFORW,-1e308,0,0,1e308,0,0\nFORW,0,0,0,1,0,0\n",
          "obs.csv: row 2: the cycle's step is not a finite number; are the poses in cm?"),
+        # Poses in mm: a 120 cm step is one the simulator cannot walk without passing through walls.
+        (HEADER + "\nFORW,0,0,0,1200,0,-7\nFORW,0,0,0,1000,0,-7\n",
+         "obs.csv: the fitted gait is refused: gait.FORW: a cycle can move the robot up to"),
     ],
 )
 def test_bad_csv_is_one_line_naming_the_row(tmp_path: Path, body: str, message: str) -> None:
