@@ -61,14 +61,15 @@ def open_robot(
             broken: list[OutputError] = []
 
             def record(t: float, word: int) -> None:
+                # Never raises: it runs inside the board's latch, the halt's STOP included, where
+                # an exception would escape the body's halt. A failure is reported at the end.
                 assert trace_file is not None
                 if broken:
-                    return  # said once; the STOP that follows must still reach the legs
+                    return
                 try:
                     trace_file.write(f"{t:.4f} 0x{word:02X}\n")
                 except OSError as error:  # disk full, say: the file's name, not a bare errno line
                     broken.append(OutputError(error.strerror or str(error), source=trace))
-                    raise broken[0] from None
 
             clock = SimClock(sim_speed if sim_speed > 0 else math.inf)
             board = VirtualBoard(make_sim(), clock, record if trace_file else None)
@@ -76,6 +77,8 @@ def open_robot(
                 yield Robot(HardwareBody(Link(board, clock, SIM_PORT), board), SIM_PORT, board)
             finally:
                 board.close()
+            if broken:  # only when nothing else is on its way out, which would say more
+                raise broken[0]
         else:
             from dogbot.hardware.ppdev import PARPORT, NoSuchPort, PpdevPort, is_parport
 

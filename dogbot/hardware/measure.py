@@ -18,7 +18,7 @@ import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
-from dogbot.atomic import write_text
+from dogbot.atomic import check_target, write_text
 from dogbot.errors import ConfigError
 from dogbot.hardware.calibrate import COLUMNS, content_lines
 from dogbot.hardware.connect import SIM_PORT, open_robot
@@ -71,7 +71,9 @@ def measure(
     seed: int = 0,
 ) -> int:
     """Run ``cycles`` cycles of each behaviour; append one CSV row per cycle. Returns the rows written."""
-    path = Path(observations_csv)
+    # Before the file is read or the robot walks: a FIFO would block the read, and a
+    # target that cannot take the rows would fail only after the first cycle.
+    path = check_target(observations_csv)
     text = read_text(path) if path.exists() else ""
     if text and not text.endswith("\n"):
         text += "\n"  # a hand-edited file without a final newline: new rows start on a line of their own
@@ -85,8 +87,9 @@ def measure(
     written = 0
     # Signals wait for a safe point (pymunk on --port sim would swallow them, and a strobe must
     # not be cut short); only a prompt, which waits on the user, takes Ctrl-C at once.
-    with stop_report(port, say) as bodies, open_robot(port, lambda: MazeSim(ROOM, gait), sim_speed=0) as robot, \
-            deferred_interrupts():
+    # deferred_interrupts outermost: a second Ctrl-C must not cut stop_report's line short.
+    with deferred_interrupts(), stop_report(port, say) as bodies, \
+            open_robot(port, lambda: MazeSim(ROOM, gait), sim_speed=0) as robot:
         bodies.append(robot.body)
         board = robot.board
 

@@ -142,6 +142,11 @@ class VirtualBoard:
         self._advance()
 
     @property
+    def codes(self) -> tuple[int, ...]:
+        """The code each leg runs now (LF, RF, LH, RH order of ``LEGS``)."""
+        return self._codes
+
+    @property
     def last_word(self) -> int | None:
         return self.latched[-1] if self.latched else None
 
@@ -152,8 +157,6 @@ class VirtualBoard:
             # switch at once, so that cycle never completes.
             self._pending = None
         self.latched.append(word)
-        if self.trace is not None:
-            self.trace(now, word)
         self._last_strobe = now
         # Like the firmware, the legs start at their next 20 ms frame, not at the
         # strobe: BUSY rises then, so the host must wait for it to rise first.
@@ -164,6 +167,9 @@ class VirtualBoard:
         self.strokes.append(strokes)
         self._running_until = self._busy_from + Phase(word, strokes).seconds
         self._parse(strokes)
+        # Last: the legs have taken the word whatever the trace does.
+        if self.trace is not None:
+            self.trace(now, word)
 
     def _parse(self, strokes: tuple[int, ...]) -> None:
         if self._cycle is not None:

@@ -105,8 +105,9 @@ def replay(
         echo(controller.header())
 
     latched = None
-    # The twin, like the simulator, has no port to report on.
-    with stop_report(None if on_twin else port, echo) as bodies, deferred_interrupts():
+    # The twin, like the simulator, has no port to report on. Signals stay deferred until
+    # stop_report has said how the session ended: a second Ctrl-C must not cut its line short.
+    with deferred_interrupts(), stop_report(None if on_twin else port, echo) as bodies:
         if port is None or on_twin:
             start()
             result = experiment.run(controller, seed)  # the experiment's body, its own referee
@@ -127,7 +128,7 @@ def replay(
             from dogbot.hardware.connect import SIM_PORT, open_robot
 
             # Open first: a missing or busy port is one line, before any episode output.
-            with open_robot(port, experiment.make_body, sim_speed=sim_speed, trace=trace, also=[BRAIN_SIM_PORT]) as robot:
+            with open_robot(port, experiment.make_body, sim_speed=sim_speed, trace=trace, also=[BRAIN_SIM_PORT, TWIN]) as robot:
                 bodies.append(robot.body)
                 start(pace_line(sim_speed) if port == SIM_PORT and sim_speed > 0 else None)
                 result = experiment.run(controller, seed, body=robot.body, referee=robot.referee)

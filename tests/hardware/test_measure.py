@@ -152,3 +152,35 @@ def test_a_file_without_a_header_gets_one_before_the_rows(tmp_path: Path, text: 
     csv.write_text(text)
     assert measure("sim", csv, ["FORW"], 2, ask=_no_questions, say=lambda line: None, gait=GAIT) == 2
     assert len(read_observations(csv)) == 2
+
+
+@pytest.mark.parametrize("kind", ["fifo", "directory"])
+def test_a_target_that_cannot_take_the_rows_is_refused_before_the_robot_walks(tmp_path: Path, kind: str,
+                                                                              monkeypatch: pytest.MonkeyPatch) -> None:
+    # A FIFO would block the read for good; a directory would fail only at the first row's write,
+    # after the robot had walked a cycle.
+    import os
+    import signal
+
+    from dogbot.errors import OutputError
+    from dogbot.hardware import measure as measure_module
+
+    target = tmp_path / "obs.csv"
+    os.mkfifo(target) if kind == "fifo" else target.mkdir()
+    opened: list[str] = []
+    monkeypatch.setattr(measure_module, "open_robot", lambda port, *a, **k: opened.append(port))
+    lines: list[str] = []
+
+    def blocked(signum: int, frame: object) -> None:
+        raise TimeoutError("measure blocked on the target")  # fail the test rather than hang the suite
+
+    previous = signal.signal(signal.SIGALRM, blocked)
+    signal.alarm(10)
+    try:
+        with pytest.raises(OutputError) as caught:
+            measure("sim", target, ["FORW"], 2, ask=_no_questions, say=lines.append, gait=GAIT)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, previous)
+    assert str(caught.value) == f"{target}: exists and is not a regular file; not replacing it"
+    assert opened == [] and lines == []

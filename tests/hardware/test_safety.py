@@ -12,7 +12,7 @@ import pytest
 
 from dogbot.errors import HardwareError, Interrupted
 from dogbot.hardware import connect, ppdev
-from dogbot.hardware.protocol import ALL_STOP, CONTROL_STROBE
+from dogbot.hardware.protocol import ALL_STOP, CONTROL_STROBE, STOP
 from dogbot.hardware.virtual_board import VirtualBoard
 from dogbot.replay import command, replay
 from tests.support.fakes import Clock, FakeDevice
@@ -61,6 +61,7 @@ def _hook(monkeypatch: pytest.MonkeyPatch, at_step: int, action) -> None:  # typ
 
 def _assert_stopped(board: VirtualBoard) -> None:
     assert board.last_word == ALL_STOP  # the last word the legs latched
+    assert board.codes == (STOP,) * 4  # and run: not still their last swing
     assert board.data == ALL_STOP  # still on the data lines
     assert not board.control & CONTROL_STROBE  # and the strobe pulse finished
     assert board.closed
@@ -226,6 +227,60 @@ def test_a_trace_that_cannot_be_written_names_it_and_the_legs_still_stop(best_js
     assert str(caught.value) == "words.txt: No space left on device"
     _assert_stopped(boards[0])
 
+
+
+def test_a_trace_that_first_fails_on_the_halts_stop_still_stops_the_legs(best_json: Path, boards: Boards,
+                                                                       monkeypatch: pytest.MonkeyPatch) -> None:
+    # The disk fills just as the episode's final STOP is logged: the legs must take the STOP
+    # all the same, and the halt must not raise out of the runner's finally.
+    from dogbot.errors import OutputError
+    from dogbot.hardware.robot_body import HardwareBody
+
+    class FullFromTheHalt:
+        full = False
+
+        def write(self, line: str) -> None:
+            if self.full:
+                raise OSError(28, "No space left on device")
+
+        def close(self) -> None:
+            pass
+
+    trace = FullFromTheHalt()
+    real_halt = HardwareBody.halt
+
+    def halt(self: HardwareBody) -> None:
+        trace.full = True
+        real_halt(self)
+
+    monkeypatch.setattr(connect, "_open_trace", lambda path: trace)
+    monkeypatch.setattr(HardwareBody, "halt", halt)
+    with pytest.raises(OutputError) as caught:
+        replay(str(best_json), port="sim", sim_speed=0, trace="words.txt", steps=5, echo=lambda line: None)
+    assert str(caught.value) == "words.txt: No space left on device"
+    _assert_stopped(boards[0])
+
+
+def test_a_second_ctrl_c_while_the_stop_is_reported_keeps_the_line(best_json: Path, boards: Boards,
+                                                                  monkeypatch: pytest.MonkeyPatch) -> None:
+    # Ctrl-C pressed twice: the second lands while stop_report turns the first into its line.
+    # Signals must still be deferred then, or a bare KeyboardInterrupt replaces the line.
+    from dogbot.hardware import safety
+
+    class SecondCtrlC(Interrupted):
+        def __init__(self, *args, **kwargs) -> None:  # type: ignore[no-untyped-def]
+            os.kill(os.getpid(), signal.SIGINT)
+            super().__init__(*args, **kwargs)
+
+    monkeypatch.setattr(safety, "Interrupted", SecondCtrlC)
+    _hook(monkeypatch, 5, lambda: os.kill(os.getpid(), signal.SIGINT))
+    try:
+        with pytest.raises(Interrupted) as caught:
+            replay(str(best_json), port="sim", sim_speed=0, echo=lambda line: None)
+    except KeyboardInterrupt:  # the bug: caught here, so that it fails this test, not the session
+        pytest.fail("the second Ctrl-C replaced stop_report's line by a KeyboardInterrupt")
+    assert str(caught.value) == "interrupted on sim: all legs STOP (0x00 strobed), port released"
+    _assert_stopped(boards[0])
 
 
 def test_a_stop_that_cannot_be_written_at_a_normal_end_is_an_error(best_json: Path, boards: Boards,

@@ -111,8 +111,8 @@ def test_an_entry_number_out_of_range_says_entries_count_from_0(best_json: Path)
 
 
 @pytest.mark.parametrize("port, says", [
-    ("simulator", "simulator: no such port; --port takes /dev/parportN, sim or brain-sim"),
-    ("/dev/ttyDOGBOT-NONE", "/dev/ttyDOGBOT-NONE: no such port; --port takes /dev/parportN, sim or brain-sim"),
+    ("simulator", "simulator: no such port; --port takes /dev/parportN, sim, brain-sim or twin"),
+    ("/dev/ttyDOGBOT-NONE", "/dev/ttyDOGBOT-NONE: no such port; --port takes /dev/parportN, sim, brain-sim or twin"),
     ("/dev/parport97", "/dev/parport97: no such port (is the ppdev module loaded? try: sudo modprobe ppdev)"),
 ])
 def test_a_port_that_is_not_there_lists_the_ports_or_hints_at_ppdev(best_json: Path, port: str, says: str) -> None:
