@@ -34,8 +34,9 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 import numpy as np
 
@@ -240,6 +241,20 @@ def held_out_experiments(config: ExperimentConfig, count: int, body_kind: str = 
         key = f"{key_prefix}{error.key}" if error.key else None
         raise ConfigError(error.message, source=source or error.source, key=key) from None
     return Experiment.from_config(config.with_drawn(seeds), body_kind=body_kind).per_maze()
+
+
+def check_test_mazes(config: ExperimentConfig, source: str | Path, given: Collection[str] = ()) -> None:
+    """A maze family's test range must hold the validation's test mazes. Checked before a run
+    or sweep starts, since the mazes are drawn only when the first candidate (or the run's end)
+    needs them: a bad range would fail a whole evolution late, and its resume every time.
+    ``given``: the keys set with --set, which is blamed when one of them is the family's or the validation's."""
+    if config.family is None:
+        return
+    try:
+        held_out_seeds(config, config.evolution.validation.mazes)
+    except ConfigError as error:
+        blamed = any(key.split(".")[0] == "maze" or key.startswith("evolution.validation") for key in given)
+        raise ConfigError(error.message, source="--set" if blamed else source, key=error.key) from None
 
 
 def validation_experiments(experiment: Experiment) -> list[Experiment]:

@@ -16,7 +16,7 @@ from dogbot.episode.fitness import FitnessFunction
 from dogbot.errors import ConfigError, UsageError
 from dogbot.evolve.backends import make_evaluator
 from dogbot.evolve.checkpoint import RunState
-from dogbot.evolve.family import entry_experiment, run_experiment
+from dogbot.evolve.family import check_test_mazes, entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
 from dogbot.evolve.robustness import best_by_validation, validate_records
@@ -78,6 +78,7 @@ def prepare(
     config = load_config(config_file, overrides, flags)
     _check_seed_sources(config, config_file)
     _check_new_run(config, config_file, set(overrides or ()))
+    check_test_mazes(config, config_file, set(overrides or ()))
     experiment = run_experiment(config, str(config_file))
     # Everything that can fail on bad input happens before the folder exists.
     state = Evolution(experiment, LocalPool(experiment, 1)).initial_state()
@@ -236,7 +237,14 @@ def advance(
         # stopped between its final checkpoint and its last files.
         handle.folder.save(state, handle.config, experiment.maze)
         while not state.finished:
-            row = evolution.step(state)
+            try:
+                row = evolution.step(state)
+            except BaseException:
+                # step changes the state in place as it goes (memory, hall of fame, best, then
+                # screening): a caller that goes on after a Ctrl-C (the Python API) must go on
+                # from the last checkpoint, not from half a generation, which the next call saves.
+                handle.state = handle.folder.load_state()
+                raise
             handle.folder.save(state, handle.config, experiment.maze)
             if report is not None:
                 report(state, row)

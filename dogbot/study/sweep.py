@@ -16,6 +16,7 @@ from typing import Any
 from dogbot.config import check_maze_exists, load_config
 from dogbot.errors import ConfigError, DogbotError
 from dogbot.evolve.checkpoint import RunState
+from dogbot.evolve.family import check_test_mazes
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.resources import resolve_config
 from dogbot.study.manifest import Manifest, merge_manifest, write_manifest
@@ -66,6 +67,7 @@ def plan_sweep(config_files: Sequence[str], seeds: Sequence[int], out: Path, ove
     for file in map(str, map(resolve_config, config_files)):  # paths, or shipped configs' names
         config = load_config(file, overrides, flags)  # validates the overrides against each config too
         check_maze_exists(config, file)
+        check_test_mazes(config, file, {**overrides, **(flags or {})})
         name = config.name  # one path component: checked by load_config
         if name in files:
             raise ConfigError(f"config name {name!r} is also {files[name]}'s; give one of them another name:",

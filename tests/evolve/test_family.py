@@ -126,6 +126,59 @@ def test_too_few_distinct_layouts_says_so(tmp_path):
     assert "solvable" not in caught.value.message  # no filter to relax
 
 
+@pytest.mark.parametrize("command", ["evolve", "sweep"])
+@pytest.mark.parametrize("where", ["file", "--set"])
+def test_a_test_range_too_small_for_the_validation_is_refused_before_the_run(tmp_path, command, where):
+    # The test mazes are drawn only when a candidate or the run's end needs them: unchecked, a
+    # too-small range failed after the whole evolution, and the folder's resume every time.
+    small = {"test": [10000, 10003]}
+    config = family_config(tmp_path, maze={**FAMILY, **small}) if where == "file" else family_config(tmp_path)
+    given = [] if where == "file" else ["--set", "maze.test=[10000, 10003]"]
+    out = tmp_path / "out"
+    args = ["evolve", str(config), "--out", str(out), "-q"] if command == "evolve" else \
+        ["sweep", str(config), "--seeds", "0-1", "--out", str(out), "-q"]
+    result = CliRunner().invoke(main, [*args, *given])
+    assert result.exit_code == 1, result.output
+    blamed = config if where == "file" else "--set"
+    assert result.output == (f"Error: {blamed}: maze.test: the family gives only 0 distinct test layouts in 4 seeds "
+                             "tried, 3 are needed: use larger grids (few layouts are small ones), or change "
+                             "maze.test_share\n")
+    assert not out.exists()
+
+
+def test_advancing_the_same_handle_after_a_ctrl_c_equals_an_uninterrupted_run(tmp_path, monkeypatch):
+    # In Python a Ctrl-C can land mid-generation, after step has changed the state in place
+    # (memory, hall of fame, best): going on with the same handle must not count it twice.
+    from dogbot.evolve import robustness
+    from dogbot.evolve.run import advance, prepare
+
+    config = family_config(tmp_path, seed=11, evolution={"memory": True})  # seed 11 screens candidates
+    whole = prepare(config, out=tmp_path / "whole")
+    advance(whole, 1)
+    assert whole.state.validated  # the premise: there is a screening to interrupt
+    real_screen, screens = robustness.screen, []
+
+    def screen_with_ctrl_c(*args, **kwargs):  # type: ignore[no-untyped-def]
+        screens.append(1)
+        if len(screens) == 1:
+            raise KeyboardInterrupt  # where Python's own Ctrl-C handler may raise it
+        return real_screen(*args, **kwargs)
+
+    monkeypatch.setattr(robustness, "screen", screen_with_ctrl_c)
+    cut = prepare(config, out=tmp_path / "cut")
+    with pytest.raises(KeyboardInterrupt):
+        advance(cut, 1)
+    assert not cut.state.finished  # stopped mid-run, at a screening
+    advance(cut, 1)
+    for name in ("checkpoint.json", "best.json", "hall_of_fame.json"):
+        stored = [json.loads((tmp_path / run / name).read_text()) for run in ("whole", "cut")]
+        for data in stored:  # everything but the timings
+            data.pop("elapsed", None)
+            for row in data.get("log", []):
+                row.pop("elapsed_s")
+        assert stored[0] == stored[1], name
+
+
 def test_every_program_of_a_generation_meets_the_same_mazes(tmp_path):
     config = load_config(family_config(tmp_path))
     experiment = Experiment.from_config(config.with_drawn(generation_seeds(config, 0)))
