@@ -298,7 +298,7 @@ def _validate_best(handle: Handle) -> None:
     """The best program's validation block, as evolution gives its records one (a verdict of
     the stopping rule with a full block is reused)."""
     best, settings = handle.state.best, handle.config.evolution.validation
-    if best is None or "validation" in best:
+    if best is None or best.get("validation") is not None:
         return
     key = behaviour_key(from_tokens(best["program"], make_pset("strict"), 17, "best"), "strict")
     for verdict in handle.state.validated:

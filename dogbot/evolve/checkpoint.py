@@ -18,7 +18,7 @@ from dogbot.atomic import write_json
 from dogbot.errors import ConfigError
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.scoring import Evaluation
-from dogbot.programfile import ValidationBlock
+from dogbot.programfile import ReadBack, ValidationBlock
 from dogbot.validation import Schema, config_error_from, describe, read_json
 
 CHECKPOINT_VERSION = 1
@@ -78,6 +78,17 @@ class _Confirmation(Schema):
     reached_goal: int = pydantic.Field(ge=0)
 
 
+class _MazeFigures(ReadBack):
+    rate: float = pydantic.Field(ge=0, le=1)
+
+
+class RunBlock(ValidationBlock):
+    """A validation block in a checkpoint, checked as far as the run reads it back: the
+    stopping rule's verdicts, ``best_by: validation``'s ranking (per-maze rates) and the summary."""
+
+    mazes: list[_MazeFigures] = pydantic.Field(min_length=1)
+
+
 class Verdict(Schema):
     """One verdict of the stopping rule."""
 
@@ -85,7 +96,7 @@ class Verdict(Schema):
     generation: int = pydantic.Field(ge=0)
     passed: bool
     episodes: int = pydantic.Field(ge=1)
-    validation: dict[str, Any] | None
+    validation: RunBlock | None
 
 
 class _Record(Schema):
@@ -109,7 +120,7 @@ class Entry(Schema):
     key: list[str] | None = None  # hall-of-fame entries: the behaviour key, its kind first
     mazes: list[int] | None = None  # a maze family: the seeds of the mazes its trials ran in
     confirmation: _Confirmation | None = None
-    validation: ValidationBlock | None = None
+    validation: RunBlock | None = None
     record: _Record | None = None  # evolution.memory: the pooled record it was ranked on
 
 

@@ -69,7 +69,7 @@ def validate_records(
     """Give the best program and every hall-of-fame entry its ``validation`` block
     (reusing a full block the stopping rule already has). Returns whether any entry changed.
     ``progress``: told how many of the episodes are done (``validate_all``)."""
-    entries = [e for e in [state.best, *state.hall_of_fame] if e is not None and "validation" not in e]
+    entries = [e for e in [state.best, *state.hall_of_fame] if e is not None and e.get("validation") is None]
     if not entries:
         return False
     keys = [key_of(e["program"]) for e in entries]
@@ -107,7 +107,7 @@ def best_by_validation(state: RunState) -> bool:
     if state.solved is not None or state.best is None:
         return False
     records = [state.best, *state.hall_of_fame]
-    if any("validation" not in r for r in records):
+    if any(r.get("validation") is None for r in records):
         return False
     chosen = max(records, key=lambda r: validation_rank(r["validation"]))  # the first of equals
     if chosen is state.best:

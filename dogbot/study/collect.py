@@ -99,7 +99,7 @@ def read_run(folder: Path) -> RunRecord:
     # Solved means its best candidate passed validation: a run from before validation
     # stopped on a program that merely reached the goal, and does not count.
     solved_entry = state.solved if state.finished == "solved" else None
-    solved = solved_entry["generation"] if solved_entry and "validation" in solved_entry else None
+    solved = solved_entry["generation"] if solved_entry and solved_entry.get("validation") is not None else None
     validation = state.best.get("validation") if state.best else None
     return RunRecord(folder, config, state.finished, solved, state.log, validation, held_out=held_out.read(folder))
 

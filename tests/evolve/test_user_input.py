@@ -264,6 +264,11 @@ def test_a_finished_run_keeps_its_generation_limit(small_config: Path, tmp_path:
     (lambda d: d["rng_state"][1].__setitem__(-1, 700), "rng_state: not a random.Random state"),
     (lambda d: d["hall_of_fame"][0].pop("key"), "hall_of_fame[0].key: missing"),
     (lambda d: d["best"].update(validation={}), "best.validation.trials: missing"),
+    # What best_by: validation ranks on, and the summary prints: a traceback before these were checked.
+    (lambda d: d["best"]["validation"].pop("mazes"), "best.validation.mazes: missing"),
+    (lambda d: d["hall_of_fame"][0]["validation"]["mazes"][0].pop("rate"), "hall_of_fame[0].validation.mazes[0].rate: missing"),
+    (lambda d: d.update(validated=[{"key": d["hall_of_fame"][0]["key"], "generation": 0, "passed": True, "episodes": 3,
+                                    "validation": {"x": 1}}]), "validated[0].validation.trials: missing"),
     (lambda d: d["best"]["evaluation"]["trials"][0].update(seed=-1), "best.evaluation.trials[0].seed: must be greater than or equal to 0"),
     (lambda d: d["best"].update(program=["FOO"]), "best.program[0]: unknown token 'FOO'"),
     (lambda d: d["hall_of_fame"][0].update(program=["FOO"]), "hall_of_fame[0].program[0]: unknown token 'FOO'"),
@@ -280,3 +285,14 @@ def test_a_damaged_checkpoint_is_one_line_naming_the_file_and_key_before_anythin
     assert result.exit_code == 1
     assert result.output.startswith(f"Error: {folder / 'checkpoint.json'}: {line}"), result.output
     assert len(result.output.splitlines()) == 1
+
+
+def test_a_record_whose_validation_is_null_is_validated_again_on_resume(small_config: Path, tmp_path: Path) -> None:
+    folder = tmp_path / "run"
+    state = _finished_run(small_config, folder)
+    block = state["hall_of_fame"][0]["validation"]
+    state["hall_of_fame"][0]["validation"] = None
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    result = _evolve("--resume", str(folder), "--workers", "1", "-q")
+    assert result.exit_code == 0, result.output
+    assert json.loads((folder / "checkpoint.json").read_text())["hall_of_fame"][0]["validation"] == block
