@@ -117,7 +117,9 @@ def summary(state: RunState, folder: str, validation_s: float = 0.0, wall_s: flo
     elif state.finished:
         limit = f"generation limit reached ({last['generation'] if last else 0})"
         if validation is not None and validation.get("passed"):
-            lines.append(f"solved: {limit}, and the best program passes validation")
+            # Not "solved", which the report and the sweep keep for a run that stopped on a
+            # candidate passing validation (the generation it did so is the run's result).
+            lines.append(f"not stopped on a solution: {limit}, but the best program passes validation")
         else:
             lines.append(f"not solved: {limit}; {_candidates(state)}")
     if best is not None:

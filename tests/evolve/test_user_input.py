@@ -296,3 +296,16 @@ def test_a_record_whose_validation_is_null_is_validated_again_on_resume(small_co
     result = _evolve("--resume", str(folder), "--workers", "1", "-q")
     assert result.exit_code == 0, result.output
     assert json.loads((folder / "checkpoint.json").read_text())["hall_of_fame"][0]["validation"] == block
+
+
+def test_a_run_that_did_not_stop_on_a_solution_is_not_called_solved(small_config: Path, tmp_path: Path) -> None:
+    # The report and the sweep count a run solved only when it stopped on a candidate that
+    # passed validation; the closing line must not say "solved" for one that did not.
+    from dogbot.evolve.checkpoint import RunState
+    from dogbot.evolve.run_view import summary
+
+    state = RunState(**{k: v for k, v in _finished_run(small_config, tmp_path / "run").items() if k != "checkpoint_version"})
+    assert state.finished == "generations" and state.best is not None
+    state.best["validation"]["passed"] = True
+    first = summary(state, str(tmp_path / "run")).splitlines()[0]
+    assert first == "not stopped on a solution: generation limit reached (0), but the best program passes validation"
