@@ -26,7 +26,8 @@ def validation_block(successes: int, trials: int = 100, min_rate: float = 0.9) -
 
     return {"trials": trials, "successes": successes, "rate": successes / trials,
             "interval": list(wilson_interval(successes, trials)), "min_rate": min_rate,
-            "passed": successes / trials >= min_rate}
+            "passed": successes / trials >= min_rate,
+            "mazes": [{"name": "maze", "trials": trials, "successes": successes, "rate": successes / trials}]}
 
 
 def write_run(folder: Path, *, name="A", seed=0, offspring=30, generations=5, solved_at=None, stopped_at=None,
