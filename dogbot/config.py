@@ -204,11 +204,17 @@ class EvolutionConfig(Schema):
     # An unsolved run's best: the paper's, ranked in training, or the record (the best
     # or a hall-of-fame entry) that did best in validation (dogbot.evolve.robustness).
     best_by: Literal["training", "validation"] = "training"
+    # With best_by: validation, also this many of the candidates the stopping rule screened
+    # and turned away, those that survived the most validation episodes: validated in full
+    # at the end and ranked with the hall of fame (dogbot.evolve.robustness.finalists).
+    finalists: int = Field(0, ge=0, le=100)
 
     @model_validator(mode="after")
     def _goal_trials_at_least_trials(self) -> "EvolutionConfig":
         if self.goal_trials is not None and self.goal_trials < self.trials:
             raise ValueError(f"goal_trials: {self.goal_trials} is fewer than trials ({self.trials})")
+        if self.finalists and self.best_by != "validation":
+            raise ValueError(f"finalists: {self.finalists} takes best_by: validation, which ranks them")
         return self
 
     @property

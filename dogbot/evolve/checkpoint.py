@@ -40,6 +40,8 @@ class RunState:
     validated: list[dict[str, Any]] = field(default_factory=list)
     # evolution.memory: the pooled record of every behaviour in the population just evaluated.
     memory: list[dict[str, Any]] = field(default_factory=list)
+    # evolution.finalists: screened candidates validated in full when the run ended, as entries.
+    finalists: list[dict[str, Any]] = field(default_factory=list)
 
     def rng(self) -> random.Random:
         rng = random.Random()
@@ -89,16 +91,6 @@ class RunBlock(ValidationBlock):
     mazes: list[_MazeFigures] = pydantic.Field(min_length=1)
 
 
-class Verdict(Schema):
-    """One verdict of the stopping rule."""
-
-    key: list[str] = pydantic.Field(min_length=2)
-    generation: int = pydantic.Field(ge=0)
-    passed: bool
-    episodes: int = pydantic.Field(ge=1)
-    validation: RunBlock | None
-
-
 class _Record(Schema):
     trials: int = pydantic.Field(ge=1)
     goals: int = pydantic.Field(ge=0)
@@ -128,6 +120,17 @@ class _FameEntry(Entry):
     key: list[str] = pydantic.Field(min_length=2)  # the hall of fame is kept by behaviour
 
 
+class Verdict(Schema):
+    """One verdict of the stopping rule."""
+
+    key: list[str] = pydantic.Field(min_length=2)
+    generation: int = pydantic.Field(ge=0)
+    passed: bool
+    episodes: int = pydantic.Field(ge=1)
+    validation: RunBlock | None
+    entry: Entry | None = None  # the candidate as a best would hold it (runs with evolution.finalists)
+
+
 class _Novelty(Schema):
     threshold: float = pydantic.Field(gt=0)
     points: list[list[float]]
@@ -154,6 +157,7 @@ class _CheckpointSchema(Schema):
     novelty: _Novelty | None = None
     validated: list[Verdict] = []
     memory: list[_Remembered] = []
+    finalists: list[_FameEntry] = []
 
     @pydantic.field_validator("rng_state")
     @classmethod

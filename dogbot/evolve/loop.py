@@ -283,7 +283,7 @@ class Evolution:
                 entry["confirmation"] = {"trials": confirm, "reached_goal": sum(t.terms["isGoal"] for t in confirmation.trials)}
                 if not confirmation.reached_goal:
                     continue
-            block = self.stopping.screen(state, keys[i], g)
+            block = self.stopping.screen(state, keys[i], g, entry if self.config.evolution.finalists else None)
             if block is not None:
                 entry["validation"] = block
                 return entry

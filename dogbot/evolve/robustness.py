@@ -44,16 +44,19 @@ class StoppingRule:
         """The behaviour keys this run has screened already."""
         return {key_from_json(v["key"]) for v in state.validated}
 
-    def screen(self, state: RunState, key: Hashable, generation: int) -> dict[str, Any] | None:
-        """Screen a new candidate and remember the verdict; its validation block when it passes."""
+    def screen(self, state: RunState, key: Hashable, generation: int,
+               entry: dict[str, Any] | None = None) -> dict[str, Any] | None:
+        """Screen a new candidate and remember the verdict; its validation block when it passes.
+        ``entry``: the candidate's record, kept with the verdict (for ``finalists``)."""
         settings = self.settings
         result, episodes = screen(self.experiments, key, settings.trials, settings.min_rate, seed=DEFAULT_VALIDATION_SEED,
                                   min_mazes=1.0 if self.min_mazes is None else self.min_mazes)
         block = result.to_json(settings.min_rate, self.min_mazes) if result is not None else None
-        state.validated.append(
-            {"key": key_json(key), "generation": generation, "passed": block is not None, "episodes": episodes,  # type: ignore[arg-type]
-             "validation": block}
-        )
+        verdict = {"key": key_json(key), "generation": generation, "passed": block is not None,  # type: ignore[arg-type]
+                   "episodes": episodes, "validation": block}
+        if entry is not None:
+            verdict["entry"] = {k: v for k, v in entry.items() if k != "validation"}
+        state.validated.append(verdict)
         return block
 
 
@@ -66,10 +69,11 @@ def validate_records(
     progress: Progress | None = None,
     min_mazes: float | None = None,
 ) -> bool:
-    """Give the best program and every hall-of-fame entry its ``validation`` block
+    """Give the best program, every hall-of-fame entry and every finalist its ``validation`` block
     (reusing a full block the stopping rule already has). Returns whether any entry changed.
     ``progress``: told how many of the episodes are done (``validate_all``)."""
-    entries = [e for e in [state.best, *state.hall_of_fame] if e is not None and e.get("validation") is None]
+    entries = [e for e in [state.best, *state.hall_of_fame, *state.finalists]
+               if e is not None and e.get("validation") is None]
     if not entries:
         return False
     keys = [key_of(e["program"]) for e in entries]
@@ -87,6 +91,21 @@ def validate_records(
     return True
 
 
+def finalists(state: RunState, count: int) -> list[dict[str, Any]]:
+    """The ``count`` screened candidates that survived the most validation episodes before the
+    stopping rule turned them away (earlier generations first among equals), leaving out the
+    behaviours the best and the hall of fame already hold: as hall-of-fame entries, unvalidated.
+
+    Why: screening tries each maze in turn and stops at the failure that makes the gate
+    unreachable, so the episodes a candidate survived rank it on the validation mazes, where
+    the hall of fame ranks on a few training trials. A candidate that fails the strict gate
+    narrowly can still be the run's most general program, and drop out of the hall of fame."""
+    held = {tuple(e["key"]) for e in state.hall_of_fame}
+    kept = [v for v in state.validated if v.get("entry") is not None and not v["passed"] and tuple(v["key"]) not in held]
+    order = sorted(range(len(kept)), key=lambda i: (-kept[i]["episodes"], kept[i]["generation"], i))
+    return [{**kept[i]["entry"], "key": kept[i]["key"]} for i in order[:count]]
+
+
 def validation_rank(block: dict[str, Any]) -> tuple[bool, int, float]:
     """Larger is better: passed, then the mazes passed (at the block's own ``min_rate``),
     then the share of all validation episodes that reached the goal."""
@@ -95,8 +114,8 @@ def validation_rank(block: dict[str, Any]) -> tuple[bool, int, float]:
 
 
 def best_by_validation(state: RunState) -> bool:
-    """Make an unsolved run's best the validated record (its best or a hall-of-fame entry)
-    with the highest ``validation_rank``; the training best wins ties. Returns whether the
+    """Make an unsolved run's best the validated record (its best, a hall-of-fame entry or
+    a finalist) with the highest ``validation_rank``; the training best wins ties. Returns whether the
     best changed. A solved run keeps its winner.
 
     Why: a record's training figures rest on a few trials in the mazes of its generations
@@ -106,7 +125,7 @@ def best_by_validation(state: RunState) -> bool:
     in mazes after them (``dogbot validate --skip-mazes``)."""
     if state.solved is not None or state.best is None:
         return False
-    records = [state.best, *state.hall_of_fame]
+    records = [state.best, *state.hall_of_fame, *state.finalists]
     if any(r.get("validation") is None for r in records):
         return False
     chosen = max(records, key=lambda r: validation_rank(r["validation"]))  # the first of equals

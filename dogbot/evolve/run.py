@@ -19,7 +19,7 @@ from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.family import check_test_mazes, entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
-from dogbot.evolve.robustness import best_by_validation, validate_records
+from dogbot.evolve.robustness import best_by_validation, finalists, validate_records
 from dogbot.evolve.validation import Progress
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
@@ -212,6 +212,9 @@ def _check_contents(state: RunState, config: ExperimentConfig, source: Path) -> 
     programs += [(f"{name}.program", entry["program"]) for name, entry in (("best", state.best), ("solved", state.solved))
                  if entry is not None]
     programs += [(f"hall_of_fame[{i}].program", entry["program"]) for i, entry in enumerate(state.hall_of_fame)]
+    programs += [(f"finalists[{i}].program", entry["program"]) for i, entry in enumerate(state.finalists)]
+    programs += [(f"validated[{i}].entry.program", v["entry"]["program"]) for i, v in enumerate(state.validated)
+                 if v.get("entry") is not None]
     for key, tokens in programs:
         from_tokens(tokens, pset, config.gp.max_depth, source, key=key)
     length = 2 * config.mazes_per_evaluation
@@ -249,6 +252,8 @@ def advance(
             if report is not None:
                 report(state, row)
         # Every record carries its validation; a resume after this point has nothing to redo.
+        if handle.config.evolution.finalists and state.solved is None and not state.finalists:
+            state.finalists = finalists(state, handle.config.evolution.finalists)
         local = workers or handle.config.evaluation.workers or default_workers()
         started = time.perf_counter()
         changed = validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,

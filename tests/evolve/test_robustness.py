@@ -9,13 +9,16 @@ from dogbot.config import load_config
 from dogbot.evolve import checkpoint
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool
-from dogbot.evolve.robustness import best_by_validation, key_from_json, validation_rank
+from dogbot.errors import ConfigError
+from dogbot.evolve.robustness import best_by_validation, finalists, key_from_json, validation_rank
+from dogbot.evolve.run import advance, prepare
 from dogbot.experiment import Experiment
 from dogbot.programfile import load_program
 
 from ..support.runs import best_record as best
 from ..support.runs import run
 from .conftest import REPO, write_config
+from .test_family import family_config
 
 # FORW drifts right on a 1 m arc: programs pass through this goal in about half
 # their episodes, so many reach it in their one evolution trial by luck. The walls
@@ -146,6 +149,7 @@ def test_best_by_validation_makes_the_best_validated_record_the_best(tmp_path):
 
 def test_best_by_validation_keeps_a_solved_runs_winner_and_ranks_passing_first():
     state = checkpoint.RunState.__new__(checkpoint.RunState)
+    state.finalists = []
     passing = {"passed": True, "min_rate": 0.9, "rate": 0.9, "mazes": [{"rate": 0.9}]}
     failing = {"passed": False, "min_rate": 0.9, "rate": 0.95, "mazes": [{"rate": 0.95}, {"rate": 0.5}]}
     assert validation_rank(passing) > validation_rank(failing)
@@ -157,3 +161,51 @@ def test_best_by_validation_keeps_a_solved_runs_winner_and_ranks_passing_first()
     assert not best_by_validation(state)  # a solved run's winner stays
     state.solved = None
     assert best_by_validation(state) and state.best == {"program": ["LEFT"], "validation": passing}
+    # A finalist that did better than all of them becomes the best, without its key.
+    better = {**passing, "rate": 0.99}
+    state.finalists = [{"program": ["RIGHT"], "key": ["tokens", "RIGHT"], "validation": better}]
+    assert best_by_validation(state) and state.best == {"program": ["RIGHT"], "validation": better}
+
+
+def test_finalists_are_the_longest_survivors_of_screening_not_already_in_the_hall_of_fame():
+    state = checkpoint.RunState(generation=3, population=[["FORW"]], rng_state=[])
+    entry = lambda name: {"program": [name], "text": name, "size": 1, "generation": 0}  # noqa: E731
+    verdict = lambda name, generation, episodes, passed=False, kept=True: {  # noqa: E731
+        "key": ["tokens", name], "generation": generation, "passed": passed, "episodes": episodes,
+        "validation": None, **({"entry": entry(name)} if kept else {})}
+    state.validated = [verdict("A", 0, 120), verdict("B", 1, 300), verdict("C", 0, 300), verdict("D", 2, 50),
+                       verdict("E", 2, 400, passed=True), verdict("F", 0, 390, kept=False), verdict("G", 1, 280)]
+    state.hall_of_fame = [{"key": ["tokens", "G"], "program": ["G"]}]
+    # C and B tie on 300 episodes: the earlier generation first. E passed (it would have solved
+    # the run), F was screened without its entry, G is in the hall of fame already.
+    assert [f["program"] for f in finalists(state, 3)] == [["C"], ["B"], ["A"]]
+    assert finalists(state, 3)[0]["key"] == ["tokens", "C"] and "validation" not in finalists(state, 3)[0]
+    assert finalists(state, 0) == []
+
+
+def test_finalists_join_the_ranking_of_best_by_validation_and_resume_unchanged(tmp_path, monkeypatch):
+    # A family run that screens and turns candidates away (seed 11); with a hall of fame of one,
+    # some drop out of it, as they do from the generalist's 10 (the premises are asserted).
+    from dogbot.evolve import loop
+
+    monkeypatch.setattr(loop, "HALL_OF_FAME_SIZE", 1)
+    config = family_config(tmp_path, seed=11, evolution={"best_by": "validation", "finalists": 2})
+    handle = prepare(config, out=tmp_path / "run")
+    advance(handle, 1)
+    state = handle.state
+    assert state.solved is None and any(not v["passed"] for v in state.validated)
+    expected = finalists(state, 2)
+    assert [f["key"] for f in state.finalists] == [f["key"] for f in expected] and state.finalists
+    assert all(f["validation"]["trials"] == 3 * 3 for f in state.finalists)  # 3 trials in each of 3 test mazes
+    pool = [*state.hall_of_fame, *state.finalists]
+    assert validation_rank(state.best["validation"]) >= max(validation_rank(r["validation"]) for r in pool)
+    before = (tmp_path / "run" / "checkpoint.json").read_text()
+    advance(prepare(None, resume=tmp_path / "run"), 1)  # finished: nothing to redo, nothing to change
+    assert (tmp_path / "run" / "checkpoint.json").read_text() == before
+
+
+def test_finalists_take_best_by_validation(tmp_path):
+
+    with pytest.raises(ConfigError) as caught:
+        load_config(family_config(tmp_path, evolution={"finalists": 2}))
+    assert caught.value.message == "finalists: 2 takes best_by: validation, which ranks them"
