@@ -42,6 +42,12 @@ def stop_report(port: str | None, echo: Callable[[str], None]) -> Iterator[list]
         if not safety():
             raise
         raise HardwareError(f"{error.message}; {safety()}", source=error.source, key=error.key) from None
+    except Exception:
+        # Anything else (a disk full, a broken pipe, a bug) goes on as it is, but a STOP
+        # that never reached the legs must still be said, whatever the user sees next.
+        if any(getattr(b, "halt_error", None) is not None for b in bodies):
+            echo(safety())
+        raise
     if any(getattr(b, "halt_error", None) is not None for b in bodies):
         # The episode ended, but its STOP never reached the legs: not a success (exit 1, not 0).
         raise HardwareError(f"the episode ended, but {safety()}", source=port)

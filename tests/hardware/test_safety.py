@@ -100,6 +100,27 @@ def test_an_exception_in_the_program_still_stops(best_json: Path, boards: Boards
     _assert_stopped(boards[0])
 
 
+def test_any_other_error_with_a_stop_that_could_not_be_written_still_says_so(best_json: Path, boards: Boards,
+                                                                          monkeypatch: pytest.MonkeyPatch) -> None:
+    # The program fails, and then the link is lost under the halt's STOP: the program's error
+    # goes on as it is, but the user must still learn that only the watchdog will stop the legs.
+    def boom() -> None:
+        raise RuntimeError("program crashed")
+
+    def write_data(self: VirtualBoard, value: int) -> None:
+        if value == ALL_STOP and self.latched:
+            raise HardwareError("link lost: No such device", source="sim")
+        self.data = value
+
+    _hook(monkeypatch, 3, boom)
+    monkeypatch.setattr(VirtualBoard, "write_data", write_data)
+    lines: list[str] = []
+    with pytest.raises(RuntimeError, match="program crashed"):
+        replay(str(best_json), port="sim", sim_speed=0, echo=lines.append)
+    assert lines[-1] == ("STOP could not be written (sim: link lost: No such device); "
+                         "the boards stop on their own within 1 s")
+
+
 def test_busy_stuck_is_a_timeout_after_the_stop(best_json: Path, boards: Boards, monkeypatch: pytest.MonkeyPatch) -> None:
     working = VirtualBoard.busy.fget
     monkeypatch.setattr(VirtualBoard, "busy", property(lambda self: len(self.latched) > 7 or working(self)))
