@@ -20,9 +20,10 @@ from __future__ import annotations
 
 import signal
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from types import FrameType
+from typing import Any
 
 _requested = False
 
@@ -54,15 +55,29 @@ def deferred_interrupts() -> Iterator[None]:
         return
     # SIGTERM or SIGHUP the process was started to ignore (nohup) stays ignored: the user asked
     # for that. SIGINT is taken whatever came before: workers ignore it until they get here.
-    previous = {signum: signal.signal(signum, _on_sigint) for signum in DEFERRED
-                if signum == signal.SIGINT or signal.getsignal(signum) is not signal.SIG_IGN}
-    _requested = False
+    previous: dict[int, Any] = {}
     try:
+        _install(previous, _on_sigint, lambda signum: signum == signal.SIGINT or signal.getsignal(signum) is not signal.SIG_IGN)
+        _requested = False
         yield
         check_interrupt()
     finally:
-        for signum, handler in previous.items():
+        _restore(previous)
+
+
+def _install(previous: dict[int, Any], handler: Any, takes: Callable[[int], bool]) -> None:
+    """Put ``handler`` on each deferred signal that ``takes``, noting the one before in
+    ``previous`` first: a signal landing half way through must not leave a handler that
+    no ``finally`` puts back (one raising at once inside a halt, or one deferring for good)."""
+    for signum in DEFERRED:
+        if takes(signum):
+            previous[signum] = signal.getsignal(signum)
             signal.signal(signum, handler)
+
+
+def _restore(previous: dict[int, Any]) -> None:
+    for signum, handler in previous.items():
+        signal.signal(signum, handler)
 
 
 @contextmanager
@@ -74,13 +89,12 @@ def interruptible() -> Iterator[None]:
         yield
         return
     check_interrupt()
-    previous = {signum: signal.signal(signum, signal.default_int_handler) for signum in DEFERRED  # raises KeyboardInterrupt
-                if signum == signal.SIGINT or signal.getsignal(signum) is _on_sigint}
-    try:
+    previous: dict[int, Any] = {}
+    try:  # default_int_handler raises KeyboardInterrupt
+        _install(previous, signal.default_int_handler, lambda signum: signum == signal.SIGINT or signal.getsignal(signum) is _on_sigint)
         yield
     finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
+        _restore(previous)
 
 
 def ignore_interrupts() -> None:

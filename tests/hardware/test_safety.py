@@ -201,6 +201,43 @@ def test_ctrl_c_on_the_command_line(best_json: Path, tmp_path: Path) -> None:
 
 
 
+@pytest.mark.parametrize("which", ["deferred", "interruptible"])
+def test_a_signal_landing_while_the_handlers_go_in_leaves_none_behind(which: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    # Ctrl-C pressed just as the handlers are being put in: KeyboardInterrupt then comes out of
+    # the installing itself. Every handler must be as before, or one that raises at once could
+    # cut a later halt short (or one that only sets a flag would make Ctrl-C do nothing for good).
+    from dogbot import interrupt
+
+    before = {signum: signal.getsignal(signum) for signum in interrupt.DEFERRED}
+    real, calls = signal.signal, []
+
+    def signal_lands_after_the_first(signum, handler):  # type: ignore[no-untyped-def]
+        old = real(signum, handler)
+        calls.append(signum)
+        if len(calls) == 1 + (which == "interruptible"):  # the first one inside the block under test
+            raise KeyboardInterrupt
+        return old
+
+    with pytest.raises(KeyboardInterrupt):
+        if which == "deferred":
+            monkeypatch.setattr(interrupt.signal, "signal", signal_lands_after_the_first)
+            with interrupt.deferred_interrupts():
+                pass
+        else:
+            with interrupt.deferred_interrupts():
+                inside = {signum: signal.getsignal(signum) for signum in interrupt.DEFERRED}
+                monkeypatch.setattr(interrupt.signal, "signal", signal_lands_after_the_first)
+                calls.append(0)  # counts as the deferred block's own: the next call is interruptible's first
+                try:
+                    with interrupt.interruptible():
+                        pass
+                finally:
+                    monkeypatch.setattr(interrupt.signal, "signal", real)
+                    assert {signum: signal.getsignal(signum) for signum in interrupt.DEFERRED} == inside
+    monkeypatch.setattr(interrupt.signal, "signal", real)
+    assert {signum: signal.getsignal(signum) for signum in interrupt.DEFERRED} == before
+
+
 def test_a_signal_the_process_ignores_stays_ignored() -> None:
     """nohup starts a run with SIGHUP ignored; deferring signals must not undo that."""
     from dogbot.interrupt import deferred_interrupts
