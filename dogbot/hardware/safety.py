@@ -26,10 +26,13 @@ def stop_report(port: str | None, echo: Callable[[str], None]) -> Iterator[list]
     bodies: list = []  # type: ignore[type-arg]
     where = f" on {port}" if port else ""
 
+    def failed_halts() -> list[Exception]:
+        return [b.halt_error for b in bodies if getattr(b, "halt_error", None) is not None]
+
     def safety() -> str:
         if not bodies:
             return ""  # the port never opened: nothing was sent, nothing to stop
-        failed = [b.halt_error for b in bodies if getattr(b, "halt_error", None) is not None]
+        failed = failed_halts()
         if failed:
             return f"STOP could not be written ({failed[0]}); the boards stop on their own within 1 s"
         return "all legs STOP (0x00 strobed), port released" if port else "simulation stopped"
@@ -45,10 +48,10 @@ def stop_report(port: str | None, echo: Callable[[str], None]) -> Iterator[list]
     except Exception:
         # Anything else (a disk full, a broken pipe, a bug) goes on as it is, but a STOP
         # that never reached the legs must still be said, whatever the user sees next.
-        if any(getattr(b, "halt_error", None) is not None for b in bodies):
+        if failed_halts():
             echo(safety())
         raise
-    if any(getattr(b, "halt_error", None) is not None for b in bodies):
+    if failed_halts():
         # The episode ended, but its STOP never reached the legs: not a success (exit 1, not 0).
         raise HardwareError(f"the episode ended, but {safety()}", source=port)
     if port:

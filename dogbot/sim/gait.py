@@ -52,7 +52,8 @@ class GaitModel:
         if self.distribution == "normal":
             return rng.standard_normal(n)
         # A uniform variable on [-sqrt(3), sqrt(3)] has unit variance.
-        return rng.uniform(-math.sqrt(3.0), math.sqrt(3.0), n)
+        bound = NOISE_REACH["uniform"]
+        return rng.uniform(-bound, bound, n)
 
     def motion(self, action: str, z_step: float, z_turn: float) -> tuple[float, float]:
         """The cycle's (step, turn) for unit noise values ``z_step`` and ``z_turn``."""
