@@ -28,8 +28,8 @@ from typing import Any, Protocol
 from dogbot.atomic import write_json
 from dogbot.config import ExperimentConfig, GPConfig, load_config
 from dogbot.errors import ConfigError, DogbotError
-from dogbot.evolve.family import (GenerationDraws, entry_experiment, generation_seeds, min_mazes, run_experiment,
-                                  validation_experiments)
+from dogbot.evolve.family import (GenerationDraws, check_test_mazes, entry_experiment, generation_seeds, min_mazes,
+                                  run_experiment, validation_experiments)
 from dogbot.evolve.robustness import StoppingRule, key_json
 from dogbot.evolve.validation import DEFAULT_VALIDATION_SEED, validate
 from dogbot.evolve.runfolder import RunFolder
@@ -177,6 +177,7 @@ def prepare(method: str, config_file: str | Path | None, *, episodes: int | None
     if seed is not None:
         extra["seed"] = seed
     config = baseline_config(load_config(config_file, extra))
+    check_test_mazes(config, config_file, set(overrides or ()))  # before training: it is needed only at the end
     experiment = run_experiment(config, str(config_file))  # a family: generation 0's draw
     budget = episodes if episodes is not None else nominal_budget(config)
     scoring = scoring_episodes(config)

@@ -126,17 +126,19 @@ def test_too_few_distinct_layouts_says_so(tmp_path):
     assert "solvable" not in caught.value.message  # no filter to relax
 
 
-@pytest.mark.parametrize("command", ["evolve", "sweep"])
+@pytest.mark.parametrize("command", ["evolve", "sweep", "baseline"])
 @pytest.mark.parametrize("where", ["file", "--set"])
 def test_a_test_range_too_small_for_the_validation_is_refused_before_the_run(tmp_path, command, where):
     # The test mazes are drawn only when a candidate or the run's end needs them: unchecked, a
-    # too-small range failed after the whole evolution, and the folder's resume every time.
+    # too-small range failed after the whole evolution (or a baseline's training), and the
+    # folder's resume every time.
     small = {"test": [10000, 10003]}
     config = family_config(tmp_path, maze={**FAMILY, **small}) if where == "file" else family_config(tmp_path)
     given = [] if where == "file" else ["--set", "maze.test=[10000, 10003]"]
     out = tmp_path / "out"
-    args = ["evolve", str(config), "--out", str(out), "-q"] if command == "evolve" else \
-        ["sweep", str(config), "--seeds", "0-1", "--out", str(out), "-q"]
+    args = {"evolve": ["evolve", str(config), "--out", str(out), "-q"],
+            "sweep": ["sweep", str(config), "--seeds", "0-1", "--out", str(out), "-q"],
+            "baseline": ["baseline", "random", str(config), "--episodes", "60", "--out", str(out), "-q"]}[command]
     result = CliRunner().invoke(main, [*args, *given])
     assert result.exit_code == 1, result.output
     blamed = config if where == "file" else "--set"
