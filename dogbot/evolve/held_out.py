@@ -50,10 +50,16 @@ def test_entry(config: ExperimentConfig, trials: int, skip_mazes: int, settings:
             "skip_mazes": skip_mazes, "settings": {k: settings[k] for k in sorted(settings)}, "body": body}
 
 
-def record(path: Path, block: dict[str, Any], test: dict[str, Any]) -> None:
-    """Store ``block`` (a validation block) with ``test`` as the record's held-out block,
-    atomically; the rest of the record is left as it was."""
+def record(path: Path, block: dict[str, Any], test: dict[str, Any], program: list[str]) -> None:
+    """Store ``block`` (a validation block of ``program``) with ``test`` as the record's held-out
+    block, atomically; the rest of the record is left as it was. Refused when the record no
+    longer holds ``program``: a run resumed meanwhile (a sweep, say) may have written another best,
+    which must not be given these figures."""
     data = read_json(path)
+    if not isinstance(data, dict) or data.get("program") != program:
+        raise ConfigError("was rewritten with another program while this one was validated (a run going on "
+                          "in its folder?); nothing recorded: validate it again when the run is done",
+                          source=path, key="program")
     data[KEY] = {**block, "test": test}
     write_json(path, data)
 

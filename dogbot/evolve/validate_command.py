@@ -120,7 +120,7 @@ def validate_command(
             echo(verdict)
         if record:
             held_out.record(record_file, result.to_json(settings_.min_rate, settings_.min_mazes),
-                            held_out.test_entry(config, n, skip_mazes, overrides, body_kind))
+                            held_out.test_entry(config, n, skip_mazes, overrides, body_kind), loaded.record["program"])
             echo(f"recorded in {record_file} ({held_out.KEY})")
     else:
         for line in report_lines(result, settings_.min_rate):

@@ -68,6 +68,31 @@ def test_record_stores_the_held_out_figures_and_report_compares_like_blocks(tmp_
     assert f"skipped an unreadable run: {runs / 'b' / 'best.json'}: held_out: not a held-out block" in report.output
 
 
+def test_record_refuses_a_best_json_rewritten_with_another_program_while_it_ran(tmp_path, monkeypatch):
+    # A run going on in the folder (a sweep's resume) may write another best while the episodes
+    # run: its program must not be given the figures of the program validated.
+    from dogbot.evolve import validate_command as command
+
+    run(family_config(tmp_path), tmp_path / "a", workers=1)
+    best = tmp_path / "a" / "best.json"
+    real_validate = command.validate
+
+    def validate_then_rewrite(*args, **kwargs):
+        result = real_validate(*args, **kwargs)
+        data = json.loads(best.read_text())
+        data["program"] = ["FORW"]
+        best.write_text(json.dumps(data))
+        return result
+
+    monkeypatch.setattr(command, "validate", validate_then_rewrite)
+    result = record(best, "--trials", "1")
+    assert result.exit_code == 1, result.output
+    assert result.output.splitlines()[-1] == (
+        f"Error: {best}: program: was rewritten with another program while this one was validated (a run going on "
+        "in its folder?); nothing recorded: validate it again when the run is done")
+    assert "held_out" not in json.loads(best.read_text())
+
+
 def test_record_refuses_what_it_cannot_write_before_running_an_episode(tmp_path, small_config):
     run(small_config, tmp_path / "maze1", workers=1)
     family = str(family_config(tmp_path))
