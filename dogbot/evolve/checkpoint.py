@@ -159,6 +159,35 @@ class _CheckpointSchema(Schema):
     memory: list[_Remembered] = []
     finalists: list[_FameEntry] = []
 
+    @pydantic.field_validator("log")
+    @classmethod
+    def _one_row_per_generation(cls, value: list[LogRow], info: pydantic.ValidationInfo) -> list[LogRow]:
+        # The log is the run's history: a resume appends to it, and the report, the curves and
+        # Koza's E count its rows as generations 0, 1, 2, ...
+        for i, row in enumerate(value):
+            if row.generation != i:
+                raise ValueError(f"row {i} is for generation {row.generation}: the rows must be generations 0, 1, "
+                                 "2, ... in order")
+        generation = info.data.get("generation")
+        if generation is not None and len(value) not in (generation, generation + 1):
+            raise ValueError(f"{len(value)} rows, but a run at generation {generation} has logged "
+                             f"{generation} (still running) or {generation + 1} (finished)")
+        return value
+
+    @pydantic.field_validator("finished")
+    @classmethod
+    def _finished_as_logged(cls, value: str, info: pydantic.ValidationInfo) -> str:
+        # A generation is logged and, unless it ends the run, the next one bred (generation + 1).
+        generation, log = info.data.get("generation"), info.data.get("log")
+        if generation is None or log is None:
+            return value
+        if value and len(log) != generation + 1:
+            raise ValueError(f"the run is finished ({value}) at generation {generation}, which its log has no row for")
+        if not value and len(log) != generation:
+            raise ValueError(f"the run is not finished, but its log has a row for generation {generation}, "
+                             "which it has yet to evaluate")
+        return value
+
     @pydantic.field_validator("rng_state")
     @classmethod
     def _mersenne_state(cls, value: list[Any]) -> list[Any]:

@@ -80,10 +80,35 @@ def _finished_run(small_config: Path, folder: Path) -> dict:
 def test_a_lower_generation_limit_on_resume_is_refused(small_config: Path, tmp_path: Path) -> None:
     folder = tmp_path / "run"
     state = _finished_run(small_config, folder)
-    state.update(finished="", generation=3)  # as if stopped after evaluating 0-2 with a limit of 4
+    # As if stopped after evaluating 0-2 with a limit of 4.
+    state.update(finished="", generation=3, log=[{**state["log"][0], "generation": g} for g in range(3)])
     (folder / "checkpoint.json").write_text(json.dumps(state))
     _refused_keeping_the_config(folder, "2", "Error: --generations: this run has evaluated generations 0-2 and bred "
                                              "generation 3; give 3 or more")
+
+
+@pytest.mark.parametrize("damage, says", [
+    # A counter set back: the resume appended generations 0-3 again to a log of 0-2.
+    (lambda s: s.update(finished="", generation=0),
+     "log: 3 rows, but a run at generation 0 has logged 0 (still running) or 1 (finished)"),
+    (lambda s: s.update(generation=9), "log: 3 rows, but a run at generation 9 has logged 9 (still running) or 10 (finished)"),
+    (lambda s: s["log"].reverse(), "log: row 0 is for generation 2: the rows must be generations 0, 1, 2, ... in order"),
+    (lambda s: s.update(finished=""), "finished: the run is not finished, but its log has a row for generation 2, "
+                                      "which it has yet to evaluate"),
+    (lambda s: s.update(generation=3), "finished: the run is finished (generations) at generation 3, which its log "
+                                       "has no row for"),
+])
+def test_a_generation_counter_out_of_step_with_the_log_is_one_line(small_config: Path, tmp_path: Path, damage,
+                                                                  says) -> None:
+    folder = tmp_path / "run"
+    assert _evolve(str(small_config), "--out", str(folder), "--generations", "2", "--workers", "1", "-q",
+                   *QUICK).exit_code == 0
+    state = json.loads((folder / "checkpoint.json").read_text())
+    assert [row["generation"] for row in state["log"]] == [0, 1, 2] and state["generation"] == 2
+    damage(state)
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    result = _evolve("--resume", str(folder), "-q")
+    assert (result.exit_code, result.output) == (1, f"Error: {folder / 'checkpoint.json'}: {says}\n")
 
 
 def _refused_keeping_the_config(folder: Path, generations: str, line: str) -> None:

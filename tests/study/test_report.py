@@ -32,7 +32,8 @@ def validation_block(successes: int, trials: int = 100, min_rate: float = 0.9) -
 
 def write_run(folder: Path, *, name="A", seed=0, offspring=30, generations=5, solved_at=None, stopped_at=None,
               best=None, validated: int | None = 40, legacy: bool = False) -> None:
-    """A run folder as dogbot evolve leaves it: ``solved_at`` ends it early, ``stopped_at`` leaves it unfinished.
+    """A run folder as dogbot evolve leaves it: ``solved_at`` ends it early, ``stopped_at`` leaves it unfinished
+    after logging generation ``stopped_at``.
     The best program reaches the goal in ``validated`` of 100 validation episodes (95 when solved);
     ``legacy``: as runs from before validation, which have no validation blocks."""
     last = solved_at if solved_at is not None else stopped_at if stopped_at is not None else generations
@@ -52,7 +53,8 @@ def write_run(folder: Path, *, name="A", seed=0, offspring=30, generations=5, so
                                                          "final": [0.0, 0.0, 0.0]}]}}
     if not legacy and stopped_at is None:
         entry["validation"] = validation_block(95 if solved_at is not None else validated)
-    state = RunState(generation=last, population=[["FORW"]], rng_state=RunState.rng_to_json(random.Random(seed)),
+    # A stopped run has logged generations 0..last and bred the next.
+    state = RunState(generation=last + (stopped_at is not None), population=[["FORW"]], rng_state=RunState.rng_to_json(random.Random(seed)),
                      log=log, solved=entry if solved_at is not None else None, finished=finished, best=entry)
     checkpoint.save(folder / "checkpoint.json", state)
     RunFolder(folder).write_log(log)
