@@ -215,6 +215,10 @@ class EvolutionConfig(Schema):
             raise ValueError(f"goal_trials: {self.goal_trials} is fewer than trials ({self.trials})")
         if self.finalists and self.best_by != "validation":
             raise ValueError(f"finalists: {self.finalists} takes best_by: validation, which ranks them")
+        if self.finalists and not self.stop_on_success:
+            # Without the stopping rule nothing is screened, so there would be no finalists.
+            raise ValueError(f"finalists: {self.finalists} takes stop_on_success: true, whose screening they "
+                             "are chosen from")
         return self
 
     @property

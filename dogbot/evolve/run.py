@@ -19,7 +19,7 @@ from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.family import check_test_mazes, entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
-from dogbot.evolve.robustness import best_by_validation, finalists, validate_records
+from dogbot.evolve.robustness import best_by_validation, finalists, key_json, validate_records
 from dogbot.evolve.validation import Progress
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
@@ -217,11 +217,39 @@ def _check_contents(state: RunState, config: ExperimentConfig, source: Path) -> 
                  if v.get("entry") is not None]
     for key, tokens in programs:
         from_tokens(tokens, pset, config.gp.max_depth, source, key=key)
+    _check_entries(state, config, source)
     length = 2 * config.mazes_per_evaluation
     for i, point in enumerate((state.novelty or {}).get("points", [])):
         if len(point) != length:
             raise ConfigError(f"{len(point)} numbers, but this run's behaviours have {length} (x, y per maze)",
                               source=source, key=f"novelty.points[{i}]")
+
+
+def _check_entries(state: RunState, config: ExperimentConfig, source: Path) -> None:
+    """Each entry as the run made it: a maze family's entries name the ``per_generation`` mazes
+    their trials ran in (best.json is rebuilt from them), and every validation block ran the
+    run's validation (``best_by: validation`` ranks blocks on their mazes passed, so a block of
+    fewer mazes would be compared as an equal)."""
+    entries = [(name, entry) for name, entry in (("best", state.best), ("solved", state.solved)) if entry is not None]
+    entries += [(f"{name}[{i}]", entry) for name, kept in (("hall_of_fame", state.hall_of_fame),
+                                                           ("finalists", state.finalists)) for i, entry in enumerate(kept)]
+    entries += [(f"validated[{i}].entry", v["entry"]) for i, v in enumerate(state.validated) if v.get("entry") is not None]
+    blocks = [(f"{name}.validation", entry.get("validation")) for name, entry in entries if "entry" not in name]
+    blocks += [(f"validated[{i}].validation", v["validation"]) for i, v in enumerate(state.validated)]
+    settings = config.evolution.validation
+    mazes = settings.mazes if config.family is not None else config.mazes_per_evaluation
+    for key, block in blocks:
+        if block is not None and (len(block["mazes"]) != mazes or block["trials"] != mazes * settings.trials):
+            raise ConfigError(f"{len(block['mazes'])} mazes and {block['trials']} episodes, but this run validates "
+                              f"in {mazes} mazes, {settings.trials} episodes each", source=source, key=key)
+    if config.family is None:
+        return
+    for key, entry in entries:
+        seeds = entry.get("mazes")  # a list, if given: the schema checks that
+        if seeds is None or len(seeds) != config.family.per_generation:
+            got = "none" if seeds is None else len(seeds)
+            raise ConfigError(f"the seeds of the mazes its trials ran in: {got}, but this run's generations draw "
+                              f"{config.family.per_generation}", source=source, key=f"{key}.mazes")
 
 
 def advance(
@@ -253,7 +281,8 @@ def advance(
                 report(state, row)
         # Every record carries its validation; a resume after this point has nothing to redo.
         if handle.config.evolution.finalists and state.solved is None and not state.finalists:
-            state.finalists = finalists(state, handle.config.evolution.finalists)
+            best_key = key_json(evolution.key_of(state.best["program"])) if state.best is not None else None
+            state.finalists = finalists(state, handle.config.evolution.finalists, best_key)
         local = workers or handle.config.evaluation.workers or default_workers()
         started = time.perf_counter()
         changed = validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,

@@ -1,6 +1,7 @@
 """The stopping rule (solved = a candidate passes validation) and the validation blocks of records."""
 
 import json
+import shutil
 from dataclasses import asdict
 
 import pytest
@@ -181,6 +182,8 @@ def test_finalists_are_the_longest_survivors_of_screening_not_already_in_the_hal
     assert [f["program"] for f in finalists(state, 3)] == [["C"], ["B"], ["A"]]
     assert finalists(state, 3)[0]["key"] == ["tokens", "C"] and "validation" not in finalists(state, 3)[0]
     assert finalists(state, 0) == []
+    # The best is validated anyway, in the hall of fame or not: C's place goes to the next.
+    assert [f["program"] for f in finalists(state, 3, best_key=["tokens", "C"])] == [["B"], ["A"], ["D"]]
 
 
 def test_finalists_join_the_ranking_of_best_by_validation_and_resume_unchanged(tmp_path, monkeypatch):
@@ -204,8 +207,55 @@ def test_finalists_join_the_ranking_of_best_by_validation_and_resume_unchanged(t
     assert (tmp_path / "run" / "checkpoint.json").read_text() == before
 
 
-def test_finalists_take_best_by_validation(tmp_path):
+def test_finalists_take_best_by_validation_and_the_stopping_rule(tmp_path):
 
     with pytest.raises(ConfigError) as caught:
         load_config(family_config(tmp_path, evolution={"finalists": 2}))
     assert caught.value.message == "finalists: 2 takes best_by: validation, which ranks them"
+    # Without the stopping rule nothing is screened: the key would be accepted and do nothing.
+    with pytest.raises(ConfigError) as caught:
+        load_config(family_config(tmp_path, evolution={"finalists": 2, "best_by": "validation",
+                                                       "stop_on_success": False}))
+    assert (caught.value.key, caught.value.message) == (
+        "evolution", "finalists: 2 takes stop_on_success: true, whose screening they are chosen from")
+
+
+@pytest.fixture(scope="module")
+def family_run(tmp_path_factory):
+    """A finished family run with a finalist (seed 11 screens and turns candidates away, and with
+    a hall of fame of one some drop out of it); its folder, to copy."""
+    from dogbot.evolve import loop
+
+    tmp_path = tmp_path_factory.mktemp("family")
+    folder = tmp_path / "run"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(loop, "HALL_OF_FAME_SIZE", 1)
+        advance(prepare(family_config(tmp_path, seed=11, evolution={"finalists": 1, "best_by": "validation"}),
+                        out=folder), 1)
+    return folder
+
+
+@pytest.mark.parametrize("damage, key, says", [
+    # best.json is rebuilt from an entry's mazes: without them the resume was a KeyError.
+    (lambda s: s["best"].pop("mazes"), "best.mazes", "the seeds of the mazes its trials ran in: none, but this "
+                                                     "run's generations draw 2"),
+    (lambda s: s["hall_of_fame"][0].update(mazes=[1]), "hall_of_fame[0].mazes",
+     "the seeds of the mazes its trials ran in: 1, but this run's generations draw 2"),
+    (lambda s: s["validated"][0]["entry"].update(mazes=[]), "validated[0].entry.mazes",
+     "the seeds of the mazes its trials ran in: 0, but this run's generations draw 2"),
+    # best_by: validation ranks blocks on their mazes passed: a cut block would be ranked as whole.
+    (lambda s: s["finalists"][0]["validation"]["mazes"].pop(), "finalists[0].validation",
+     "2 mazes and 9 episodes, but this run validates in 3 mazes, 3 episodes each"),
+    (lambda s: s["hall_of_fame"][0]["validation"].update(trials=4), "hall_of_fame[0].validation",
+     "3 mazes and 4 episodes, but this run validates in 3 mazes, 3 episodes each"),
+])
+def test_a_family_entry_unlike_the_runs_own_is_one_line_on_resume(family_run, tmp_path, damage, key, says):
+    folder = tmp_path / "run"
+    shutil.copytree(family_run, folder)
+    state = json.loads((folder / "checkpoint.json").read_text())
+    assert state["finalists"] and state["validated"][0].get("entry") is not None  # the premises
+    damage(state)
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    with pytest.raises(ConfigError) as caught:
+        prepare(None, resume=folder)
+    assert str(caught.value) == f"{folder / 'checkpoint.json'}: {key}: {says}"
