@@ -124,8 +124,11 @@ def summary(state: RunState, folder: str, validation_s: float = 0.0, wall_s: flo
             lines.append(f"not solved: {limit}; {_candidates(state)}")
     if best is not None:
         robustness = f"; {validation_summary(validation)}" if validation is not None else ""
+        # best.json does not say where it came from; a finalist is in no other file of the folder.
+        finalist = ", a finalist: turned away by the stopping rule, chosen on its validation" \
+            if any(f["program"] == best["program"] for f in state.finalists) else ""
         lines.append(f"best fitness {best['evaluation']['fitness']:.1f} (generation {best['generation']}, "
-                     f"{best['size']} nodes){robustness}:")
+                     f"{best['size']} nodes{finalist}){robustness}:")
         lines.append(best["text"])
     evaluations = sum(row["evaluations"] for row in state.log)
     hits = sum(row["cache_hits"] for row in state.log)

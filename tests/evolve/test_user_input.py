@@ -334,3 +334,19 @@ def test_a_run_that_did_not_stop_on_a_solution_is_not_called_solved(small_config
     state.best["validation"]["passed"] = True
     first = summary(state, str(tmp_path / "run")).splitlines()[0]
     assert first == "not stopped on a solution: generation limit reached (0), but the best program passes validation"
+
+
+def test_the_summary_says_when_the_best_is_a_finalist(small_config: Path, tmp_path: Path) -> None:
+    # A finalist is in no other file of the run folder: the closing lines are where it shows.
+    from dogbot.evolve.checkpoint import RunState
+    from dogbot.evolve.run_view import summary
+
+    state = RunState(**{k: v for k, v in _finished_run(small_config, tmp_path / "run").items() if k != "checkpoint_version"})
+    assert "finalist" not in summary(state, "run")
+    state.finalists = [{**state.best, "program": ["FORW"]}]
+    assert "finalist" not in summary(state, "run")  # another program
+    state.finalists.append(dict(state.best))
+    second = summary(state, "run").splitlines()[1]
+    assert second.startswith(f"best fitness {state.best['evaluation']['fitness']:.1f} (generation "
+                             f"{state.best['generation']}, {state.best['size']} nodes, a finalist: turned away by "
+                             "the stopping rule, chosen on its validation); ")
