@@ -91,18 +91,20 @@ def validate_records(
     return True
 
 
-def finalists(state: RunState, count: int, best_key: list[str] | None = None) -> list[dict[str, Any]]:
+def finalists(state: RunState, count: int) -> list[dict[str, Any]]:
     """The ``count`` screened candidates that survived the most validation episodes before the
     stopping rule turned them away (earlier generations first among equals), leaving out the
-    behaviours the best and the hall of fame already hold: as hall-of-fame entries, unvalidated.
+    behaviours the hall of fame already holds: as hall-of-fame entries, unvalidated.
 
     Why: screening tries each maze in turn and stops at the failure that makes the gate
     unreachable, so the episodes a candidate survived rank it on the validation mazes, where
     the hall of fame ranks on a few training trials. A candidate that fails the strict gate
     narrowly can still be the run's most general program, and drop out of the hall of fame, or
-    never enter it. ``best_key``: the best's behaviour key (JSON form), which can have left the
-    hall of fame (its pooled record changes, the best's stays) and is validated anyway."""
-    held = {tuple(e["key"]) for e in state.hall_of_fame} | ({tuple(best_key)} if best_key is not None else set())
+    never enter it. The training best is not left out: it can have left the hall of fame (its
+    pooled record changes, the best's stays), and then takes one of the places, so one
+    survivor fewer is validated. Leaving it out could change the picks of the runs the shipped
+    generalist config was measured with."""
+    held = {tuple(e["key"]) for e in state.hall_of_fame}
     kept = [v for v in state.validated if v.get("entry") is not None and not v["passed"] and tuple(v["key"]) not in held]
     order = sorted(range(len(kept)), key=lambda i: (-kept[i]["episodes"], kept[i]["generation"], i))
     return [{**kept[i]["entry"], "key": kept[i]["key"]} for i in order[:count]]

@@ -19,7 +19,7 @@ from dogbot.evolve.checkpoint import RunState
 from dogbot.evolve.family import check_test_mazes, entry_experiment, run_experiment
 from dogbot.evolve.loop import Evolution
 from dogbot.evolve.pool import LocalPool, default_workers
-from dogbot.evolve.robustness import best_by_validation, finalists, key_json, validate_records
+from dogbot.evolve.robustness import best_by_validation, finalists, validate_records
 from dogbot.evolve.validation import Progress
 from dogbot.evolve.runfolder import RunFolder
 from dogbot.experiment import Experiment
@@ -281,8 +281,7 @@ def advance(
                 report(state, row)
         # Every record carries its validation; a resume after this point has nothing to redo.
         if handle.config.evolution.finalists and state.solved is None and not state.finalists:
-            best_key = key_json(evolution.key_of(state.best["program"])) if state.best is not None else None
-            state.finalists = finalists(state, handle.config.evolution.finalists, best_key)
+            state.finalists = finalists(state, handle.config.evolution.finalists)
         local = workers or handle.config.evaluation.workers or default_workers()
         started = time.perf_counter()
         changed = validate_records(state, evolution.validation_experiments, handle.config.evolution.validation,

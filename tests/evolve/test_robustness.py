@@ -182,8 +182,6 @@ def test_finalists_are_the_longest_survivors_of_screening_not_already_in_the_hal
     assert [f["program"] for f in finalists(state, 3)] == [["C"], ["B"], ["A"]]
     assert finalists(state, 3)[0]["key"] == ["tokens", "C"] and "validation" not in finalists(state, 3)[0]
     assert finalists(state, 0) == []
-    # The best is validated anyway, in the hall of fame or not: C's place goes to the next.
-    assert [f["program"] for f in finalists(state, 3, best_key=["tokens", "C"])] == [["B"], ["A"], ["D"]]
 
 
 def test_finalists_join_the_ranking_of_best_by_validation_and_resume_unchanged(tmp_path, monkeypatch):
