@@ -6,7 +6,9 @@ Each generation is timed in two parts as a run spends it: drawing its mazes
 (the train draw with the solvable filter's probe episodes, and building the
 mazes) and ``Evolution.step`` (evaluation, racing, ranking, breeding). Then
 the end-of-run validation of one program (the best found) in the test mazes,
-which a run pays for its best and hall of fame. ``--quick`` (CI): a cut-down
+which a run pays for its best, its hall of fame and its finalists (those
+without a block from screening; the generalist's 3 finalists are 1,200
+episodes). ``--quick`` (CI): a cut-down
 population, 2 generations, 3 test mazes of 2 trials.
 Prints, last, the mean seconds per generation and the estimate for a whole run.
 """
@@ -38,7 +40,8 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=default_workers())
     parser.add_argument("--quick", action="store_true", help="a cut-down run, for CI")
     args = parser.parse_args()
-    overrides = {"evolution.stop_on_success": False, **(QUICK if args.quick else {})}
+    # Whole generations, so no stop and no screening, and then no finalists to choose.
+    overrides = {"evolution.stop_on_success": False, "evolution.finalists": 0, **(QUICK if args.quick else {})}
     generations = 2 if args.quick else args.generations
     config = load_config(args.config, overrides)
     started = time.perf_counter()

@@ -15,15 +15,23 @@
 # where truncation kept lucky ones. Memory ranks a behaviour on all its
 # episodes while it stays in the population. Why every episode: a gate of 9
 # in 10 episodes let through the two-rule right-wall follower (98 % of its
-# 400 gate episodes), which passes in exactly 90 of the 100 unseen mazes:
-# 6 of the 16 winners that passed in 90 sat on that threshold, while the
-# winners above 98.5 % passed in 96-99. With these settings (and the family
-# split by seed only, before the split by layout) 16 of 20 GP
-# runs are solved, and every winner passes in 92-99 of the 100 unseen test
-# mazes 41-140 (median 96.5); random
-# search solves 2 of 20 (both winners pass in 99) and the hand-written wall
-# follower passes in 85. With the 9-in-10 gate, 16 of 20 GP winners and 8 of
-# 20 random-search winners passed in 90 (README.md, "Generalisation").
+# 400 gate episodes), which passes in exactly 90 of the 100 unseen mazes
+# (earlier gait and family split; README.md, "Generalisation").
+#
+# The strict gate also turns away programs that narrowly fail it, such as
+# the three-rule wall follower (all 10 episodes in 35 of the 40 gate mazes,
+# yet 96 of the 100 unseen mazes), and the hall of fame, ranked on 6
+# training episodes, does not keep them. So an unsolved run's best is the
+# program that did best in the gate mazes (best_by: validation), of its
+# training best, its hall of fame and the 3 candidates the stopping rule
+# turned away after the most gate episodes (finalists: 3).
+#
+# Measured with this gait (README.md, "With today's gait, the trim fitted
+# again"; dogbot sweep generalist --seeds 0-19): 4 of 20 runs are solved, and
+# the best passes (9 of 10 episodes) in at least 90 of the 100 unseen test
+# mazes 41-140 in 16 of 20 seeds (median 96, range 78-100); the hand-written
+# wall follower passes in 81. This pick was chosen after seeing seeds 0-12;
+# seeds 13-19 give 6 of 7.
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
@@ -59,9 +67,10 @@ evolution:
   trials: 3
   memory: true
   validation: {trials: 10, mazes: 40, min_rate: 1.0, min_mazes: 0.95}
-  # An unsolved run's best: of its training best and hall of fame, the one that
-  # did best in the 40 gate mazes (400 episodes), not in its few training trials.
+  # An unsolved run's best: of its training best, hall of fame and finalists, the
+  # one that did best in the 40 gate mazes (400 episodes), not in its few training trials.
   best_by: validation
+  finalists: 3
 selection:
   method: lexicase
   rank: success

@@ -214,11 +214,12 @@ class EvolutionConfig(Schema):
         if self.goal_trials is not None and self.goal_trials < self.trials:
             raise ValueError(f"goal_trials: {self.goal_trials} is fewer than trials ({self.trials})")
         if self.finalists and self.best_by != "validation":
-            raise ValueError(f"finalists: {self.finalists} takes best_by: validation, which ranks them")
+            raise ValueError(f"finalists: {self.finalists} takes best_by: validation, which ranks them (or set "
+                             "finalists: 0)")
         if self.finalists and not self.stop_on_success:
             # Without the stopping rule nothing is screened, so there would be no finalists.
             raise ValueError(f"finalists: {self.finalists} takes stop_on_success: true, whose screening they "
-                             "are chosen from")
+                             "are chosen from (or set finalists: 0)")
         return self
 
     @property

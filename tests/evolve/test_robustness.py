@@ -209,13 +209,14 @@ def test_finalists_take_best_by_validation_and_the_stopping_rule(tmp_path):
 
     with pytest.raises(ConfigError) as caught:
         load_config(family_config(tmp_path, evolution={"finalists": 2}))
-    assert caught.value.message == "finalists: 2 takes best_by: validation, which ranks them"
+    assert caught.value.message == "finalists: 2 takes best_by: validation, which ranks them (or set finalists: 0)"
     # Without the stopping rule nothing is screened: the key would be accepted and do nothing.
     with pytest.raises(ConfigError) as caught:
         load_config(family_config(tmp_path, evolution={"finalists": 2, "best_by": "validation",
                                                        "stop_on_success": False}))
     assert (caught.value.key, caught.value.message) == (
-        "evolution", "finalists: 2 takes stop_on_success: true, whose screening they are chosen from")
+        "evolution", "finalists: 2 takes stop_on_success: true, whose screening they are chosen from (or set "
+        "finalists: 0)")
 
 
 @pytest.fixture(scope="module")
