@@ -31,7 +31,9 @@
 # the best passes (9 of 10 episodes) in at least 90 of the 100 unseen test
 # mazes 41-140 in 16 of 20 seeds (median 96, range 78-100); the hand-written
 # wall follower passes in 81. This pick was chosen after seeing seeds 0-12;
-# seeds 13-19 give 6 of 7.
+# seeds 13-19 give 6 of 7. Random search with these settings
+# (--set selection.method=random) solves none of 20, and its best passes in
+# at least 90 in 4 of 20 seeds (median 81).
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
