@@ -208,16 +208,12 @@ def _check_contents(state: RunState, config: ExperimentConfig, source: Path) -> 
     if state.finished == "solved" and state.solved is None:
         raise ConfigError("the run is finished as solved but holds no solved entry", source=source, key="solved")
     pset = make_pset(config.gp.typing)
+    records, screened = _entries(state)
     programs = [(f"population[{i}]", tokens) for i, tokens in enumerate(state.population)]
-    programs += [(f"{name}.program", entry["program"]) for name, entry in (("best", state.best), ("solved", state.solved))
-                 if entry is not None]
-    programs += [(f"hall_of_fame[{i}].program", entry["program"]) for i, entry in enumerate(state.hall_of_fame)]
-    programs += [(f"finalists[{i}].program", entry["program"]) for i, entry in enumerate(state.finalists)]
-    programs += [(f"validated[{i}].entry.program", v["entry"]["program"]) for i, v in enumerate(state.validated)
-                 if v.get("entry") is not None]
+    programs += [(f"{name}.program", entry["program"]) for name, entry in records + screened]
     for key, tokens in programs:
         from_tokens(tokens, pset, config.gp.max_depth, source, key=key)
-    _check_entries(state, config, source)
+    _check_entries(records, screened, state, config, source)
     length = 2 * config.mazes_per_evaluation
     for i, point in enumerate((state.novelty or {}).get("points", [])):
         if len(point) != length:
@@ -225,16 +221,23 @@ def _check_contents(state: RunState, config: ExperimentConfig, source: Path) -> 
                               source=source, key=f"novelty.points[{i}]")
 
 
-def _check_entries(state: RunState, config: ExperimentConfig, source: Path) -> None:
+def _entries(state: RunState) -> tuple[list[tuple[str, dict[str, Any]]], list[tuple[str, dict[str, Any]]]]:
+    """The checkpoint's program entries with their key paths: the records (best, solved, hall of
+    fame, finalists), which carry validation blocks, and the screened candidates' entries, which do not."""
+    records = [(name, entry) for name, entry in (("best", state.best), ("solved", state.solved)) if entry is not None]
+    records += [(f"{name}[{i}]", entry) for name, kept in (("hall_of_fame", state.hall_of_fame),
+                                                           ("finalists", state.finalists)) for i, entry in enumerate(kept)]
+    screened = [(f"validated[{i}].entry", v["entry"]) for i, v in enumerate(state.validated) if v.get("entry") is not None]
+    return records, screened
+
+
+def _check_entries(records: list[tuple[str, dict[str, Any]]], screened: list[tuple[str, dict[str, Any]]],
+                   state: RunState, config: ExperimentConfig, source: Path) -> None:
     """Each entry as the run made it: a maze family's entries name the ``per_generation`` mazes
     their trials ran in (best.json is rebuilt from them), and every validation block ran the
     run's validation (``best_by: validation`` ranks blocks on their mazes passed, so a block of
     fewer mazes would be compared as an equal)."""
-    entries = [(name, entry) for name, entry in (("best", state.best), ("solved", state.solved)) if entry is not None]
-    entries += [(f"{name}[{i}]", entry) for name, kept in (("hall_of_fame", state.hall_of_fame),
-                                                           ("finalists", state.finalists)) for i, entry in enumerate(kept)]
-    entries += [(f"validated[{i}].entry", v["entry"]) for i, v in enumerate(state.validated) if v.get("entry") is not None]
-    blocks = [(f"{name}.validation", entry.get("validation")) for name, entry in entries if "entry" not in name]
+    blocks = [(f"{name}.validation", entry.get("validation")) for name, entry in records]
     blocks += [(f"validated[{i}].validation", v["validation"]) for i, v in enumerate(state.validated)]
     settings = config.evolution.validation
     mazes = settings.mazes if config.family is not None else config.mazes_per_evaluation
@@ -244,7 +247,7 @@ def _check_entries(state: RunState, config: ExperimentConfig, source: Path) -> N
                               f"in {mazes} mazes, {settings.trials} episodes each", source=source, key=key)
     if config.family is None:
         return
-    for key, entry in entries:
+    for key, entry in records + screened:
         seeds = entry.get("mazes")  # a list, if given: the schema checks that
         if seeds is None or len(seeds) != config.family.per_generation:
             got = "none" if seeds is None else len(seeds)
