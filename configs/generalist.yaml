@@ -16,7 +16,7 @@
 # episodes while it stays in the population. Why every episode: a gate of 9
 # in 10 episodes let through the two-rule right-wall follower (98 % of its
 # 400 gate episodes), which passes in exactly 90 of the 100 unseen mazes
-# (earlier gait and family split; README.md, "Generalisation").
+# (earlier gait and family split; docs/results-history.md, "Generalisation").
 #
 # The strict gate also turns away programs that narrowly fail it, such as
 # the three-rule wall follower (all 10 episodes in 35 of the 40 gate mazes,
@@ -26,8 +26,8 @@
 # training best, its hall of fame and the 3 candidates the stopping rule
 # turned away after the most gate episodes (finalists: 3).
 #
-# Measured with this gait (README.md, "With today's gait, the trim fitted
-# again"; dogbot sweep generalist --seeds 0-19): 4 of 20 runs are solved, and
+# Measured with this gait (README.md, "Results", "Generalisation: mazes never
+# seen"; dogbot sweep generalist --seeds 0-19): 4 of 20 runs are solved, and
 # the best passes (9 of 10 episodes) in at least 90 of the 100 unseen test
 # mazes 41-140 in 16 of 20 seeds (median 96, range 78-100); the hand-written
 # wall follower passes in 81. This pick was chosen after seeing seeds 0-12;

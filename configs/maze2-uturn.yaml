@@ -3,10 +3,10 @@
 # The way on turns right round a wall's free end with the far wall too close
 # for the right drift, where a program that turns left on contact walks back.
 # Random programs rarely solve it (a random population of 100 holds a solver
-# with a chance of about 4 %, against 95 % in maze 2), so it shows what
+# with a chance of about 4 %, against 90 % in maze 2), so it shows what
 # evolution adds over random search; but its winners reach the goal on the
-# MuJoCo twin in only about half the episodes (README, "Beyond the paper: mazes
-# random programs do not solve"). Settings as configs/maze2.yaml.
+# MuJoCo twin in only about a third of the episodes (README, "Results", "Mazes
+# random programs do not solve: the U-turn mazes"). Settings as configs/maze2.yaml.
 name: maze2-uturn
 seed: 1
 maze: ../mazes/maze2-uturn.yaml
