@@ -18,5 +18,5 @@ evolution:
 # --port twin only.
 twin:
   trim:
-    hip_gain: {LF: 1.23, RF: 0.77, LH: 1.23, RH: 0.77}
+    hip_gain: {LF: 1.16, RF: 0.84, LH: 1.16, RH: 0.84}
     offset_deg: {LF: [-5, 0, 0], RF: [5, 0, 0], LH: [5, 0, 0], RH: [-5, 0, 0]}

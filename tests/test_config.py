@@ -53,15 +53,15 @@ def test_a_section_given_in_part_keeps_the_other_defaults(tmp_path):
     config = load_config(write(tmp_path, "robot: {gait: {FORW: {turn: -0.16}}}\n"))
     forw, default = config.robot.gait.FORW, load_config(write(tmp_path, "")).robot.gait.FORW
     assert forw.turn == -0.16
-    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (12.0, 1.07, 0.0388)
+    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (12.0, 0.78, 0.0668)
     assert config.robot.gait.BACK == load_config(write(tmp_path, "")).robot.gait.BACK
 
 
 @pytest.mark.parametrize(
     "text, message",
     [
-        # The shipped gait needs 3 substeps: FORW's 12 cm, 6 sd of noise and the drift's arc make 26.6 cm.
-        ("robot: {substeps: 1}\n", "gait.FORW: a cycle can move the robot up to 26.6 cm, 26.6 cm a substep "
+        # FORW's 12 cm, 6 sd of noise and the drift's arc make 28.8 cm, so FORW needs 3 substeps.
+        ("robot: {substeps: 1}\n", "gait.FORW: a cycle can move the robot up to 28.8 cm, 28.8 cm a substep "
          "(substeps: 1); above 10 cm a substep the contact solver lets the robot through walls: "
          "raise substeps to 3 or shorten the gait"),
         # The per-episode envelope counts: FORW's mean step may be 1.9 x 40 cm.
@@ -83,8 +83,13 @@ def test_a_gait_value_must_be_finite(tmp_path):
     assert (caught.value.key, caught.value.message) == ("robot.gait.FORW.turn", "must be a finite number, got a number (nan)")
 
 
-def test_the_shipped_gait_fits_three_substeps(tmp_path):
-    assert load_config(write(tmp_path, "robot: {substeps: 3}\n")).robot.substeps == 3
+def test_the_shipped_gait_needs_four_substeps(tmp_path):
+    """LEFT's 0.59 rad turn and its spread swing the robot's corners up to 32.6 cm a cycle;
+    the default of 8 substeps keeps a margin."""
+    assert load_config(write(tmp_path, "robot: {substeps: 4}\n")).robot.substeps == 4
+    with pytest.raises(ConfigError) as caught:
+        load_config(write(tmp_path, "robot: {substeps: 3}\n"))
+    assert "gait.LEFT: a cycle can move the robot up to 32.6 cm" in caught.value.message
 
 
 def test_cli_bad_config_is_one_line_exit_1(tmp_path):

@@ -4,7 +4,7 @@ Each shipped maze is laid out so that a small reactive program reaches the goal
 on nearly every noise seed, while random programs almost never do. The robot
 drifts right (FORW turns about 0.123 rad per 12 cm step, an arc of about 1 m
 radius), so when nothing touches, walking forward hugs the wall on the right;
-the programs turn only on contact, and one LEFT or RIGHT turns about 0.55 rad
+the programs turn only on contact, and one LEFT or RIGHT turns about 0.59 rad
 (the twin's gait, dogbot.sim.gait):
 
 - ``wall_follower`` (mazes 1 and 3): a right-wall follower. A wall on the

@@ -73,23 +73,24 @@ def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, tur
 
 SHIPPED_GAIT = GaitModel(
     {
-        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=1.07, turn_sd=0.0388),
-        "BACK": Motion(step=-10.56, turn=0.1250, step_sd=0.91, turn_sd=0.0305),
-        "LEFT": Motion(step=-3.88, turn=0.5359, step_sd=0.86, turn_sd=0.0538),
-        "RIGHT": Motion(step=3.48, turn=-0.5347, step_sd=0.94, turn_sd=0.0570),
+        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=0.78, turn_sd=0.0668),
+        "BACK": Motion(step=-10.08, turn=0.1283, step_sd=0.71, turn_sd=0.0677),
+        "LEFT": Motion(step=-1.87, turn=0.5944, step_sd=1.03, turn_sd=0.0785),
+        "RIGHT": Motion(step=1.92, turn=-0.5864, step_sd=1.49, turn_sd=0.0690),
     }
 )
 """Defaults. FORW's means are the paper's one measurement (12 cm, -0.12306 rad per
 cycle). Everything else is the MuJoCo twin's prediction (docs/twin.md), the twin
-trimmed to walk the paper's FORW (``dogbot.twin.settings.PAPER_FIT``), 1000 cycles
-per behaviour on 20 robots (noise seeds: servo offsets, foot friction)::
+with its legs under the chassis and trimmed to walk the paper's FORW drift
+(``dogbot.twin.settings.PAPER_FIT``), 1000 cycles per behaviour on 20 robots
+(noise seeds: servo offsets, foot friction)::
 
     dogbot twin gaits configs/maze1.yaml --cycles 50 --seeds 20
 
-Measured after the twin's phase fix and the trim fitted again to it (docs/twin.md,
-"One idle frame a phase" and "The trim fitted again"). The gaits before them, which
-the README's older result tables were made with, are in docs/twin.md beside this one;
-a run folder keeps its own gait in config.yaml.
+Measured with the legs moved under the chassis (docs/twin.md, "Legs under the
+chassis"). The gaits before, which the README's older result tables were made
+with, are in docs/twin.md beside this one; a run folder keeps its own gait in
+config.yaml.
 
 FORW's spread is the twin's too: the paper says its simulator adds random
 variation but gives no figure. ``dogbot calibrate`` replaces all of it with a

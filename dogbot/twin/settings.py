@@ -60,14 +60,17 @@ class LegSettings(Schema):
     layout: Literal["sprawled"] = "sprawled"
     hip_x: float = Field(12.0, gt=0)
     """Hip axes sit at (+-hip_x, +-hip_y) from the body centre, at the chassis' mid height."""
-    hip_y: float = Field(9.5, gt=0)
+    hip_y: float = Field(1.0, gt=0)
+    """1 cm: the legs stand under the chassis, their feet about 1.4 cm past the side
+    bars (9.5 put them 10 cm past, so a wall met a foot long before a bar;
+    docs/twin.md, "Legs under the chassis")."""
     coxa: float = Field(3.5, ge=0)
     """Hip axis to shoulder axis (the shoulder servo's bracket), outwards."""
     femur: float = Field(6.0, gt=0)
     tibia: float = Field(11.0, gt=0)
     foot_radius: float = Field(1.0, gt=0)
-    femur_rise: float = Field(15.0, ge=-45, le=60)
-    """Femur above the horizontal at the stand pose (deg)."""
+    femur_rise: float = Field(30.0, ge=-45, le=60)
+    """Femur above the horizontal at the stand pose (deg); raised, it brings the feet in."""
     tibia_tilt: float = Field(0.0, ge=-45, le=45)
     """Tibia from the vertical at the stand pose (deg, positive: foot outwards); 0 puts the foot under the knee."""
     splay: float = Field(0.0, ge=-60, le=60)
@@ -112,7 +115,7 @@ class NoiseSettings(Schema):
 
 
 PAPER_FIT: dict[str, dict[str, object]] = {
-    "hip_gain": {"LF": 1.23, "RF": 0.77, "LH": 1.23, "RH": 0.77},
+    "hip_gain": {"LF": 1.16, "RF": 0.84, "LH": 1.16, "RH": 0.84},
     "offset_deg": {"LF": [-5.0, 0.0, 0.0], "RF": [5.0, 0.0, 0.0], "LH": [5.0, 0.0, 0.0], "RH": [-5.0, 0.0, 0.0]},
 }
 """The ``twin.trim`` fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per

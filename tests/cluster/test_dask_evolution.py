@@ -14,7 +14,7 @@ from ..support.runs import log_rows  # noqa: E402
 from .conftest import write_config  # noqa: E402
 
 SMALL = {"gp.population": 12, "gp.parents": 10, "gp.offspring": 16, "gp.elite": 3, "evolution.generations": 2,
-         "evolution.validation.trials": 10}
+         "evolution.validation.trials": 10, "evolution.stop_on_success": False}  # all generations, whatever the gait
 
 
 def test_dask_run_writes_the_local_runs_log_and_best(cluster, tmp_path):

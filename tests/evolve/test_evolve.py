@@ -18,8 +18,10 @@ from ..support.stopping import start_stopped_at
 from .conftest import REPO, write_config
 
 
-def test_run_folder_holds_every_output(small_config, tmp_path):
-    state = run(small_config, tmp_path / "run")
+def test_run_folder_holds_every_output(tmp_path):
+    # Not stopped on success: the folder must hold every generation's outputs whichever
+    # gait makes maze 1 easy or hard.
+    state = run(write_config(tmp_path, evolution__stop_on_success=False), tmp_path / "run")
     folder = tmp_path / "run"
     for name in ("config.yaml", "maze.yaml", "log.csv", "best.json", "hall_of_fame.json", "checkpoint.json",
                  "fitness.png", "best-path.png"):

@@ -36,7 +36,8 @@ ARC_MAZE = (
 def arc_config(tmp_path):
     maze = tmp_path / "arc.yaml"
     maze.write_text(ARC_MAZE)
-    return write_config(tmp_path, maze=str(maze), seed=3, evolution__generations=5, evolution__validation={"trials": 20})
+    # Seed 1: screening begins in generation 1 of 5 (the resume test stops there).
+    return write_config(tmp_path, maze=str(maze), seed=1, evolution__generations=5, evolution__validation={"trials": 20})
 
 
 def evolution(config_file) -> Evolution:

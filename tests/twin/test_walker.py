@@ -38,15 +38,15 @@ def test_the_feet_reach_is_measured_in_the_trunks_frame() -> None:
     """Walking or turning, the farthest foot stands about where the geometry puts it at the
     stand pose (the trot's roll adds a little), and it moves in with the hips. A reach read
     in the world frame would grow as LEFT turns the robot towards 45 deg."""
-    narrow = TwinSettings.model_validate({"leg": {"hip_y": DEFAULT.leg.hip_y - 5.0}})
-    wide = measure(DEFAULT, behaviours=("FORW", "LEFT"), cycles=3, seeds=1)
-    tucked = measure(narrow, behaviours=("FORW", "LEFT"), cycles=3, seeds=1)
+    spread = TwinSettings.model_validate({"leg": {"hip_y": DEFAULT.leg.hip_y + 5.0}})
+    shipped = measure(DEFAULT, behaviours=("FORW", "LEFT"), cycles=3, seeds=1)
+    wide = measure(spread, behaviours=("FORW", "LEFT"), cycles=3, seeds=1)
     leg = DEFAULT.leg
     reach = leg.coxa + leg.femur * math.cos(math.radians(leg.femur_rise)) + leg.foot_radius
     for name in ("FORW", "LEFT"):
-        assert leg.hip_y + reach - 1.0 <= wide[name].side_reach_cm <= leg.hip_y + reach + 3.0, name
-        assert wide[name].side_reach_cm - tucked[name].side_reach_cm == pytest.approx(5.0, abs=1.0), name
-        assert leg.hip_x < wide[name].front_reach_cm < leg.hip_x + reach, name
+        assert leg.hip_y + reach - 1.0 <= shipped[name].side_reach_cm <= leg.hip_y + reach + 3.0, name
+        assert wide[name].side_reach_cm - shipped[name].side_reach_cm == pytest.approx(5.0, abs=1.0), name
+        assert leg.hip_x < shipped[name].front_reach_cm < leg.hip_x + reach, name
 
 
 def _walk(seed: int) -> list[tuple[float, float, float]]:
