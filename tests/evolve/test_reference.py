@@ -34,7 +34,7 @@ def experiment(name: str) -> Experiment:
 
 
 # With the legs under the chassis the gait turns more and spreads more, and the reference
-# programs fall below the 95 % the mazes were laid out for (79-92 % on the benchmark's 100
+# programs fall below the 95 % the mazes were laid out for (81-93 % on the benchmark's 100
 # seeds; docs/reference-programs.md). Redesigning the mazes for that gait is part of the
 # generalisation issue ("Search that matters"); strict, so each mark goes once it holds.
 BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % with the legs-under gait")
@@ -50,7 +50,7 @@ def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
 @pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_reference_program_solves_its_maze_in_most_episodes(name: str) -> None:
     """Below the goal above, but still the maze's solution: a change that broke the
-    program, the maze or the runner would take it far under its measured 79-92 %."""
+    program, the maze or the runner would take it far under its measured 81-93 %."""
     result = validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS)
     assert result.successes >= 15, f"{name}: {result.successes}/{TRIALS}"
 
