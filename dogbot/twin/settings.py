@@ -118,8 +118,9 @@ PAPER_FIT: dict[str, dict[str, object]] = {
     "hip_gain": {"LF": 1.16, "RF": 0.84, "LH": 1.16, "RH": 0.84},
     "offset_deg": {"LF": [-5.0, 0.0, 0.0], "RF": [5.0, 0.0, 0.0], "LH": [5.0, 0.0, 0.0], "RH": [-5.0, 0.0, 0.0]},
 }
-"""The ``twin.trim`` fitted to the paper's one measurement, FORW 12 cm and -0.12306 rad per
-cycle (docs/twin.md): a longer stride on the left (the drift to the right) and the front
+"""The ``twin.trim`` fitted to the drift of the paper's one measurement, FORW -0.12306 rad
+per cycle (docs/twin.md; the twin's stride, 9.9 cm, falls short of the paper's 12): a
+longer stride on the left (the drift to the right) and the front
 legs turned counter-clockwise, the hind legs clockwise. The shipped gait comes from it."""
 
 
