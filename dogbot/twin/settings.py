@@ -61,7 +61,7 @@ class LegSettings(Schema):
     hip_x: float = Field(12.0, gt=0)
     """Hip axes sit at (+-hip_x, +-hip_y) from the body centre, at the chassis' mid height."""
     hip_y: float = Field(1.0, gt=0)
-    """1 cm: the legs stand under the chassis, their feet about 1.4 cm past the side
+    """1 cm: the legs stand under the chassis, their feet about 1.5 cm past the side
     bars (9.5 put them 10 cm past, so a wall met a foot long before a bar;
     docs/twin.md, "Legs under the chassis")."""
     coxa: float = Field(3.5, ge=0)

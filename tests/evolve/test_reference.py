@@ -5,9 +5,9 @@ A few seeds here; benchmarks/bench_reference.py runs the full 100 (and 2000 rand
 
 from __future__ import annotations
 
-from pathlib import Path
-
+import functools
 import random
+from pathlib import Path
 
 import pytest
 
@@ -40,19 +40,26 @@ def experiment(name: str) -> Experiment:
 BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % with the legs-under gait")
 
 
+@functools.cache
+def reference_successes(name: str) -> int:
+    """The reference program's successes in TRIALS fresh episodes of its maze, run once
+    for both tests below."""
+    return validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS).successes
+
+
 @pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n != "maze1" else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
-    result = validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS)
-    assert result.successes >= TRIALS - 1, f"{name}: {result.successes}/{TRIALS}"
+    successes = reference_successes(name)
+    assert successes >= TRIALS - 1, f"{name}: {successes}/{TRIALS}"
 
 
 @pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_reference_program_solves_its_maze_in_most_episodes(name: str) -> None:
     """Below the goal above, but still the maze's solution: a change that broke the
     program, the maze or the runner would take it far under its measured 81-93 %."""
-    result = validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS)
-    assert result.successes >= 15, f"{name}: {result.successes}/{TRIALS}"
+    successes = reference_successes(name)
+    assert successes >= 15, f"{name}: {successes}/{TRIALS}"
 
 
 def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
