@@ -3,8 +3,14 @@ its pose and what it observes. Maze, simulator, episode runner and hardware
 link all speak of the robot in these terms.
 
 Robot frame: origin at the body centre, +x forward (the nose), +y to the left,
-units cm. The body is the paper's 30 cm long by 23 cm wide box. The sensors,
-numbered as in the paper's figure 1:
+units cm. The chassis is the paper's 30 cm long by 23 cm wide box; the legs
+stand out from it, so what meets a wall is the box round the feet, 35 x 28 cm
+(the MuJoCo twin's feet, as ``dogbot twin gaits`` measures them, reach 13.9 cm
+to the side and 17.3 cm ahead in any behaviour). The bumper bars ring that box, on
+standoffs from the chassis, so a wall that meets a foot's side of the robot
+touches a bar first, in the simulator and on the twin alike (with the bars on
+the chassis, a foot met the wall first and the side bars hardly ever fired on
+the twin). The sensors, numbered as in the paper's figure 1:
 
     SL  (0)  left front feeler, from the nose's left corner reaching ahead
     SR  (1)  right front feeler
@@ -19,7 +25,7 @@ they stop 2 cm short of the corners so that a wall met head-on does not also
 fire the side bars. So a corner of the hull is blind: a wall's face or end met
 there, within 2 cm of the corner, touches the hull with no sensor reading (in
 about 5 % of the steps where the hull touches a wall, random programs in the
-U-turn maze 1; the hull still stops the robot). The real robot's bars have ends too.
+U-turn maze 1, measured with the bars on the chassis; the hull still stops the robot). The real robot's bars have ends too.
 """
 
 from __future__ import annotations
@@ -30,8 +36,13 @@ from typing import Final, NamedTuple
 
 from dogbot.vocabulary import SENSORS, SensorTuple
 
-LENGTH: Final = 30.0
-WIDTH: Final = 23.0
+CHASSIS_LENGTH: Final = 30.0
+CHASSIS_WIDTH: Final = 23.0
+"""The paper's 30 x 23 cm body (the twin's trunk, ``twin.body``)."""
+
+LENGTH: Final = 35.0
+WIDTH: Final = 28.0
+"""The robot's footprint, the box round its feet: what meets a wall, and what the bars ring."""
 MASS: Final = 1.5  # kg
 
 HALF_L: Final = LENGTH / 2

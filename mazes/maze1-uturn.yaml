@@ -11,7 +11,7 @@ description: >-
   right-hand end and left again along the top corridor to the goal. The
   short diagonal in the middle corridor's top-left corner keeps the robot
   from wedging itself there. Shortest path for the robot's centre: about
-  367 cm (geodesic distance field, 2 cm grid, start to goal centre).
+  378 cm (geodesic distance field, 2 cm grid, start to goal centre).
 bounds: [200, 220]
 wall_thickness: 2
 walls:

@@ -7,7 +7,7 @@ description: >-
   wall meets its left feeler and left when one meets its right feeler or
   front bar. The short diagonal in the first concave corner keeps the robot
   from wedging itself there. Shortest path for the robot's centre: about
-  335 cm (geodesic distance field, 2 cm grid, start to goal centre).
+  340 cm (geodesic distance field, 2 cm grid, start to goal centre).
 bounds: [300, 240]
 wall_thickness: 2
 walls:

@@ -11,8 +11,8 @@ description: >-
   left bar does) gets in. The left-hand gap leads straight up into the
   pocket but needs left turns in free space, which a reactive program
   cannot make. Diagonals in the top corners keep the robot from wedging
-  itself there. Shortest paths for the robot's centre: about 270 cm through
-  the right aperture and about 292 cm through the left gap (geodesic
+  itself there. Shortest paths for the robot's centre: about 276 cm through
+  the right aperture and about 296 cm through the left gap (geodesic
   distance field, 2 cm grid, start to goal centre).
 bounds: [320, 240]
 wall_thickness: 2

@@ -7,7 +7,7 @@ description: >-
   left-hand gap is the short way but needs left turns in free space, which a
   reactive program cannot make. Diagonals in the top corners keep the robot
   from wedging itself there. Shortest path (through the left gap): about
-  229 cm (geodesic distance field, 2 cm grid, start to goal centre).
+  233 cm (geodesic distance field, 2 cm grid, start to goal centre).
 bounds: [320, 200]
 wall_thickness: 2
 walls:

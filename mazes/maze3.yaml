@@ -4,7 +4,7 @@ description: >-
   goal just above it. The lid is closed on the right, so the way to the goal
   leads away from it first: left along the lid's underside, round its left
   end and back right above it. A straight-line distance rewards pressing
-  against the lid right under the goal. Shortest path: about 287 cm
+  against the lid right under the goal. Shortest path: about 294 cm
   (geodesic distance field, 2 cm grid, start to goal centre).
 bounds: [240, 250]
 wall_thickness: 2

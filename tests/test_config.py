@@ -45,7 +45,8 @@ def test_defaults_are_the_papers(tmp_path):
     p = config.gp.probabilities
     assert (p.reproduction, p.crossover, p.mutation, p.permutation) == (0.1, 0.6, 0.2, 0.1)
     assert (config.episode.max_steps, config.episode.dead_repeats) == (100, 50)
-    assert config.robot.gait.FORW.step == 12.0 and config.robot.gait.FORW.turn == -0.12306
+    # The gait is the twin's, trimmed to the paper's one measurement of FORW's drift (-0.12306 rad a cycle).
+    assert config.robot.gait.FORW.turn == pytest.approx(-0.12306, abs=0.0005)
     assert config.gp.init_depth == [2, 4] and config.gp.max_depth == 8
 
 
@@ -53,20 +54,20 @@ def test_a_section_given_in_part_keeps_the_other_defaults(tmp_path):
     config = load_config(write(tmp_path, "robot: {gait: {FORW: {turn: -0.16}}}\n"))
     forw, default = config.robot.gait.FORW, load_config(write(tmp_path, "")).robot.gait.FORW
     assert forw.turn == -0.16
-    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (12.0, 0.78, 0.0668)
+    assert (forw.step, forw.step_sd, forw.turn_sd) == (default.step, default.step_sd, default.turn_sd) == (9.96, 0.78, 0.0668)
     assert config.robot.gait.BACK == load_config(write(tmp_path, "")).robot.gait.BACK
 
 
 @pytest.mark.parametrize(
     "text, message",
     [
-        # FORW's 12 cm, 6 sd of noise and the drift's arc make 28.8 cm, so FORW needs 3 substeps.
-        ("robot: {substeps: 1}\n", "gait.FORW: a cycle can move the robot up to 28.8 cm, 28.8 cm a substep "
+        # FORW's 9.96 cm, 6 sd of noise and the drift's arc at the feeler tips make 28.5 cm, so FORW needs 3 substeps.
+        ("robot: {substeps: 1}\n", "gait.FORW: a cycle can move the robot up to 28.5 cm, 28.5 cm a substep "
          "(substeps: 1); above 10 cm a substep the contact solver lets the robot through walls: "
          "raise substeps to 3 or shorten the gait"),
         # The per-episode envelope counts: FORW's mean step may be 1.9 x 40 cm.
         ("robot: {substeps: 9, randomize: {step: 0.9}, gait: {FORW: {step: 40.0}}}\n", "raise substeps to 10"),
-        ("robot: {gait: {LEFT: {turn_sd: 5.0}}}\n", "gait.LEFT: a cycle can move the robot up to 714 cm"),
+        ("robot: {gait: {LEFT: {turn_sd: 5.0}}}\n", "gait.LEFT: a cycle can move the robot up to 818 cm"),
         ("robot: {gait: {BACK: {step: -1.0e+200}}}\n", "walls: shorten the gait"),
     ],
 )
@@ -84,12 +85,12 @@ def test_a_gait_value_must_be_finite(tmp_path):
 
 
 def test_the_shipped_gait_needs_four_substeps(tmp_path):
-    """LEFT's 0.59 rad turn and its spread swing the robot's corners up to 32.6 cm a cycle;
+    """LEFT's 0.59 rad turn and its spread swing the feelers' tips up to 36.3 cm a cycle;
     the default of 8 substeps keeps a margin."""
     assert load_config(write(tmp_path, "robot: {substeps: 4}\n")).robot.substeps == 4
     with pytest.raises(ConfigError) as caught:
         load_config(write(tmp_path, "robot: {substeps: 3}\n"))
-    assert "gait.LEFT: a cycle can move the robot up to 32.6 cm" in caught.value.message
+    assert "gait.LEFT: a cycle can move the robot up to 36.3 cm" in caught.value.message
 
 
 def test_cli_bad_config_is_one_line_exit_1(tmp_path):

@@ -80,7 +80,7 @@ class MazeEnv(gym.Env[np.ndarray, int]):
     """
     ## Description
 
-    dogbot's robot, 23 x 30 cm with six touch sensors, in one of its mazes, as the
+    dogbot's robot, a 30 x 23 cm chassis on a 35 x 28 cm footprint with six touch sensors, in one of its mazes, as the
     episode runner runs it: every step is one gait cycle of a behaviour, with the
     config's gait noise (``robot.gait``, ``robot.randomize``), and every episode ends
     by the runner's own rules (``dogbot.episode.runner.Episode``). For the same seed

@@ -2,7 +2,7 @@
 
 The paper measured the real robot's walking speed and inclined angle and put
 them, with random variation, into its simulator ('FORW': 12 cm per step and
--0.12306 rad, i.e. the robot drifts right). Each behaviour here has a mean
+-0.12306 rad, i.e. the robot drifts right); dogbot's come from the MuJoCo twin. Each behaviour here has a mean
 step length (cm along the heading, negative backwards), a mean rotation (rad,
 counter-clockwise positive) and a spread for each. A cycle's actual motion is
 drawn around the means from the simulator's seeded generator.
@@ -73,26 +73,27 @@ def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, tur
 
 SHIPPED_GAIT = GaitModel(
     {
-        "FORW": Motion(step=12.0, turn=-0.12306, step_sd=0.78, turn_sd=0.0668),
+        "FORW": Motion(step=9.96, turn=-0.12324, step_sd=0.78, turn_sd=0.0668),
         "BACK": Motion(step=-10.08, turn=0.1283, step_sd=0.71, turn_sd=0.0677),
         "LEFT": Motion(step=-1.87, turn=0.5944, step_sd=1.03, turn_sd=0.0785),
         "RIGHT": Motion(step=1.92, turn=-0.5864, step_sd=1.49, turn_sd=0.0690),
     }
 )
-"""Defaults. FORW's means are the paper's one measurement (12 cm, -0.12306 rad per
-cycle). Everything else is the MuJoCo twin's prediction (docs/twin.md), the twin
-with its legs under the chassis and trimmed to walk the paper's FORW drift
-(``dogbot.twin.settings.PAPER_FIT``), 1000 cycles per behaviour on 20 robots
-(noise seeds: servo offsets, foot friction)::
+"""Defaults: the MuJoCo twin's gait (docs/twin.md), the twin with its legs under the
+chassis and trimmed to the paper's FORW drift (``dogbot.twin.settings.PAPER_FIT``,
+-0.12306 rad a cycle), 1000 cycles per behaviour on 20 robots (noise seeds: servo
+offsets, foot friction)::
 
     dogbot twin gaits configs/maze1.yaml --cycles 50 --seeds 20
 
-Measured with the legs moved under the chassis (docs/twin.md, "Legs under the
-chassis"). The gaits before, which the README's older result tables were made
-with, are in docs/twin.md beside this one; a run folder keeps its own gait in
+FORW's stride is the twin's 9.96 cm, not the paper's 12: the simulator walks what
+the physical model walks (docs/twin.md, "The bars round the feet"), and no setting
+of the twin's servos that keeps it upright reaches 12 cm. The episodes keep the
+paper's 100 steps, so a robot walks 10 m where the paper's walked 12. Until 898a120 FORW's means were the paper's 12 cm (and, before 3915273, the
+other behaviours those of a sprawled twin); a run folder keeps its own gait in
 config.yaml.
 
-FORW's spread is the twin's too: the paper says its simulator adds random
+The spreads are the twin's too: the paper says its simulator adds random
 variation but gives no figure. ``dogbot calibrate`` replaces all of it with a
 real robot's measurements. The spreads are over all 20 robots' cycles, so they hold
 the robot-to-robot differences as well as the cycle-to-cycle ones."""

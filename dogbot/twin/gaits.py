@@ -15,7 +15,7 @@ all legs and seeds pooled.
 
 Foot reach: how far any foot's sphere comes from the trunk's centre, sideways
 and ahead, in the trunk's heading frame over every measured frame. The
-touch sensors sit on the paper's 23 x 30 cm envelope (``dogbot.robot``); a
+touch bars ring the robot's 35 x 28 cm footprint (``dogbot.robot``); a
 foot that reaches past a bar meets a wall before the bar does.
 """
 

@@ -4,7 +4,8 @@ Model
     One MuJoCo model per maze, built once (``build_model``): the maze's wall
     segments (bounds included) stand ``WALL_HEIGHT`` tall, as thick as the
     maze says, and the six sensors (``robot.SENSOR_SEGMENTS``) ride on the
-    trunk as capsules that touch nothing. ``reset(seed)`` reuses the model and
+    trunk as capsules that touch nothing, on a massless bumper frame the size
+    of the robot's footprint that meets the walls before any foot does. ``reset(seed)`` reuses the model and
     its ``MjData`` (the walker resets the data), so episodes cost no rebuild.
 
 Observation
@@ -51,9 +52,10 @@ TOUCH_DISTMAX = 0.01
 
 
 def maze_model(maze: Maze, settings: TwinSettings) -> TwinModel:
-    """The twin among the maze's walls, with the six sensors on its trunk."""
+    """The twin among the maze's walls, with the six sensors on its trunk, round the feet on the
+    bumper frame of the robot's footprint (``robot.LENGTH`` x ``robot.WIDTH``)."""
     return build_model(settings, walls=maze.all_walls(), wall_thickness=maze.wall_thickness,
-                       sensors=robot.SENSOR_SEGMENTS)
+                       sensors=robot.SENSOR_SEGMENTS, bumper=(robot.HALF_L, robot.HALF_W))
 
 
 class MazeTwin(MazeReferee):

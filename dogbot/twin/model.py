@@ -123,7 +123,12 @@ def _leg(parent: ET.Element, settings: TwinSettings, leg: str) -> None:
     ET.SubElement(tibia_body, "site", name=f"{leg}_foot", pos=_vec(*foot), size="0.005")
 
 
-def _trunk(worldbody: ET.Element, settings: TwinSettings, sensors: Mapping[str, tuple[float, ...]]) -> ET.Element:
+BUMPER_HEIGHT = 2.0
+"""cm: the bumper frame's depth, at the trunk's mid height: clear of the floor at any tilt short of a fall."""
+
+
+def _trunk(worldbody: ET.Element, settings: TwinSettings, sensors: Mapping[str, tuple[float, ...]],
+           bumper: tuple[float, float] | None) -> ET.Element:
     body = settings.body
     trunk = ET.SubElement(worldbody, "body", name="trunk", pos="0 0 0.5")
     ET.SubElement(trunk, "freejoint", name="root")
@@ -135,6 +140,11 @@ def _trunk(worldbody: ET.Element, settings: TwinSettings, sensors: Mapping[str, 
                       pos=_vec(0, 0, (body.height + body.stack_height) / 2 * CM), mass=_vec(max(body.stack_mass, 1e-6)),
                       rgba="0.2 0.45 0.2 1")
     ET.SubElement(trunk, "site", name="imu", size="0.01")
+    if bumper is not None:
+        # The frame the bumper bars hang on, round the feet: it, not a foot, meets a wall first, and it holds
+        # the robot off the wall as the simulator's hull does. Massless, so the gait is the bare robot's.
+        ET.SubElement(trunk, "geom", name="bumper", type="box", size=_vec(bumper[0] * CM, bumper[1] * CM, BUMPER_HEIGHT / 2 * CM),
+                      mass="0", rgba="0.3 0.3 0.8 0.3")
     for name, (x1, y1, x2, y2, radius) in sensors.items():
         # Sensors touch nothing: they are measured against walls, so they never push.
         ET.SubElement(trunk, "geom", name=f"sensor_{name}", type="capsule", size=_vec(radius * CM),
@@ -154,7 +164,7 @@ def _walls(worldbody: ET.Element, walls: Sequence[Segment], thickness: float) ->
 
 
 def mjcf(settings: TwinSettings, walls: Sequence[Segment] = (), wall_thickness: float = 1.0,
-         sensors: Mapping[str, tuple[float, ...]] | None = None) -> str:
+         sensors: Mapping[str, tuple[float, ...]] | None = None, bumper: tuple[float, float] | None = None) -> str:
     """The model as MJCF text (cm in, metres out)."""
     servo = settings.servo
     root = ET.Element("mujoco", model="dogbot")
@@ -170,7 +180,7 @@ def mjcf(settings: TwinSettings, walls: Sequence[Segment] = (), wall_thickness: 
     ET.SubElement(worldbody, "geom", name="floor", type="plane", size="10 10 0.1", contype=str(WORLD_BITS),
                   conaffinity=str(ROBOT_BITS), friction="0.5 0.005 0.0001", rgba="0.85 0.85 0.8 1")
     _walls(worldbody, walls, wall_thickness)
-    trunk = _trunk(worldbody, settings, sensors or {})
+    trunk = _trunk(worldbody, settings, sensors or {}, bumper)
     for leg in LEGS:
         _leg(trunk, settings, leg)
     actuators = ET.SubElement(root, "actuator")
@@ -182,11 +192,13 @@ def mjcf(settings: TwinSettings, walls: Sequence[Segment] = (), wall_thickness: 
 
 
 def build_model(settings: TwinSettings, walls: Sequence[Segment] = (), wall_thickness: float = 1.0,
-                sensors: Mapping[str, tuple[float, ...]] | None = None) -> TwinModel:
-    """Compile the twin, with ``walls`` (cm segments, standing on the floor) and ``sensors``
-    (name -> (x1, y1, x2, y2, radius) in the robot frame, cm, e.g. ``robot.SENSOR_SEGMENTS``)."""
+                sensors: Mapping[str, tuple[float, ...]] | None = None,
+                bumper: tuple[float, float] | None = None) -> TwinModel:
+    """Compile the twin, with ``walls`` (cm segments, standing on the floor), ``sensors``
+    (name -> (x1, y1, x2, y2, radius) in the robot frame, cm, e.g. ``robot.SENSOR_SEGMENTS``)
+    and a ``bumper`` frame of these half length and half width (cm) that the bars ring."""
     mj = mujoco()
-    xml = mjcf(settings, walls, wall_thickness, sensors)
+    xml = mjcf(settings, walls, wall_thickness, sensors, bumper)
     model = mj.MjModel.from_xml_string(xml)
 
     def joint(name: str) -> int:

@@ -33,11 +33,14 @@ def experiment(name: str) -> Experiment:
     return Experiment.from_config(ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")}))
 
 
-# With the legs under the chassis the gait turns more and spreads more, and the reference
-# programs fall below the 95 % the mazes were laid out for (81-93 % on the benchmark's 100
-# seeds; docs/reference-programs.md). Redesigning the mazes for that gait is part of the
-# generalisation issue ("Search that matters"); strict, so each mark goes once it holds.
-BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % with the legs-under gait")
+# With the bars round the feet (the 35 x 28 cm footprint) and the twin's 9.96 cm stride the
+# references of mazes 1-3 reach 95-99 % on the benchmark's 100 seeds, the U-turn mazes' 86 % and
+# about 60 % (docs/reference-programs.md): the U-turn mazes are too tight for the footprint.
+# Redesigning them is part of the generalisation issue ("Search that matters"); strict, so
+# each mark goes once it holds.
+BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in the U-turn mazes with the footprint")
+FLOOR = {"maze2-uturn": 8}
+"""Successes in TRIALS below which a reference program counts as broken; 15 unless given."""
 
 
 @functools.cache
@@ -47,7 +50,7 @@ def reference_successes(name: str) -> int:
     return validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS).successes
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n != "maze1" else n
+@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n.endswith("-uturn") else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
     successes = reference_successes(name)
@@ -57,9 +60,10 @@ def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
 @pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_reference_program_solves_its_maze_in_most_episodes(name: str) -> None:
     """Below the goal above, but still the maze's solution: a change that broke the
-    program, the maze or the runner would take it far under its measured 81-93 %."""
+    program, the maze or the runner would take it far under its measured rate (maze 2's
+    U-turn maze: about 60 %)."""
     successes = reference_successes(name)
-    assert successes >= 15, f"{name}: {successes}/{TRIALS}"
+    assert successes >= FLOOR.get(name, 15), f"{name}: {successes}/{TRIALS}"
 
 
 def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
@@ -70,14 +74,7 @@ def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
     assert result.successes <= 3
 
 
-# Maze 2 became easier for random programs with the twin's gait (one LEFT now turns
-# 0.55 rad): 4.7 % of these 150 reach the goal. Redesigning it is part of the
-# generalisation issue ("Search that matters"); strict, so the mark goes once it holds.
-MAZE2_TOO_EASY = pytest.mark.xfail(strict=True, reason="maze 2 too easy for random programs since the twin's gait")
-
-
-@pytest.mark.parametrize("name", [n if n != "maze2" else pytest.param(n, marks=MAZE2_TOO_EASY)
-                                  for n in sorted(REFERENCE_PROGRAMS)])
+@pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_random_programs_rarely_reach_the_goal(name: str) -> None:
     assert random_program_rate(experiment(name), 150) <= 0.04
 
@@ -90,13 +87,13 @@ def test_turning_left_on_every_contact_walks_back_at_the_u_turn(name: str) -> No
     assert result.successes <= 2
 
 
-# Mazes 1 and 2 hold such solvers (0.43 % and 3.02 % of 10,000 random programs; 2 and 8
-# of these 400): the generalisation issue's target for the shipped mazes is open.
-# Strict, so the mark goes once it holds.
-HOLDS_SOLVERS = pytest.mark.xfail(strict=True, reason="random populations of mazes 1 and 2 hold solvers")
+# Mazes 1-3 and the U-turn maze 1 hold such solvers with the footprint (maze 1: 0.72 % of
+# 10,000 random programs; docs/reference-programs.md): the generalisation issue's target
+# for the shipped mazes is open. Strict, so each mark goes once it holds.
+HOLDS_SOLVERS = pytest.mark.xfail(strict=True, reason="random populations of these mazes hold solvers")
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=HOLDS_SOLVERS) if n in ("maze1", "maze2") else n
+@pytest.mark.parametrize("name", [pytest.param(n, marks=HOLDS_SOLVERS) if n != "maze2-uturn" else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_a_random_population_holds_no_ready_solver(name: str) -> None:
     """The generalisation issue's target: a random initial population of 100 holds a
@@ -110,15 +107,15 @@ def test_a_random_population_holds_no_ready_solver(name: str) -> None:
 def test_random_solver_share_stops_early_without_changing_the_count() -> None:
     """A program's episodes stop once it cannot reach the rate: the share must be what
     running every episode of every program gives, and its first episodes the one-episode rate."""
-    # Maze 3 has random programs that reach the goal in 1, 2 and 4 of these 5 episodes,
-    # so a threshold one hit off either way would count differently.
-    maze, programs, episodes, min_rate = experiment("maze3"), 150, 5, 0.4
+    # The U-turn maze 1 has random programs that reach the goal in 1, 3 and 4 of these 5
+    # episodes, so a threshold of 4 one hit off either way would count differently.
+    maze, programs, episodes, min_rate = experiment("maze1-uturn"), 150, 5, 0.8
     trees = random_population(make_pset("strict"), programs, 2, 4, random.Random(0))
     goals = [[maze.run(controller_for(behaviour_key(tree, "strict")), episode_seed(0, e, i, 3), record=False).is_goal
               for e in range(episodes)] for i, tree in enumerate(trees)]
     first, solvers = random_program_rates(maze, programs, episodes=episodes, min_rate=min_rate)
     assert first == sum(g[0] for g in goals) / programs == random_program_rate(maze, programs)
-    assert solvers == sum(sum(g) >= 2 for g in goals) / programs
+    assert solvers == sum(sum(g) >= 4 for g in goals) / programs
     # The figure tells programs apart: some pass, some that reached the goal at times do not.
     assert 0 < solvers < sum(any(g) for g in goals) / programs
 

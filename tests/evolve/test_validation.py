@@ -38,7 +38,7 @@ def open_maze(tmp_path) -> Experiment:
     maze = tmp_path / "open.yaml"
     maze.write_text(
         "name: open\ndescription: goal on the drift arc's edge\nbounds: [400, 240]\nwalls: []\n"
-        "start: {x: 40, y: 120, heading: 0}\ngoal: {x: 140, y: 95, radius: 25}\n"
+        "start: {x: 40, y: 120, heading: 0}\ngoal: {x: 130, y: 95, radius: 25}\n"
     )
     return Experiment.from_config(ExperimentConfig(maze=str(maze)))
 

@@ -56,7 +56,7 @@ def test_every_file_passes_the_loader_and_is_the_generated_maze(tmp_path, cols, 
         assert reachable(loaded, clearance=SPIN_RADIUS + loaded.wall_thickness / 2)
 
 
-@pytest.mark.parametrize("cell", [40.5, 50.0, 70.0, 100.0])
+@pytest.mark.parametrize("cell", [47.5, 50.0, 70.0, 100.0])
 def test_the_longest_fillet_allowed_still_passes_the_loader(tmp_path, cell):
     """The limit is the fillet's face clearing the robot spinning at a cell centre; the start
     cell always has one in the outer corner, so a limit measured to the centre line wrote
@@ -113,7 +113,7 @@ def test_generate_and_show_commands(tmp_path):
     assert shown.exit_code == 0, shown.output
     assert (tmp_path / "set.png").read_bytes()[:4] == b"\x89PNG"
     bad = runner.invoke(main, ["maze", "generate", "--seed", "1", "--cols", "3", "--rows", "3", "--cell", "20"])
-    assert bad.exit_code == 2 and bad.output.startswith("Error: --cell: must be at least 39.8 cm")
+    assert bad.exit_code == 2 and bad.output.startswith("Error: --cell: must be at least 46.8 cm")
     assert len(bad.output.strip().splitlines()) == 1
     unfolded = runner.invoke(main, ["maze", "generate", "--seed", "1", "--cols", "3", "--rows", "3", "--count", "2"])
     assert unfolded.exit_code == 2 and "--count needs --out DIR" in unfolded.output

@@ -53,7 +53,7 @@ def test_cells_on_the_bounds_leave_the_edge_to_the_boundary(tmp_path: Path) -> N
         ("...G\n.#x.\nS...", "", "grid.rows: line 2, column 3: unknown cell 'x' (use # . S G)"),
         ("...G\n.##.\n....", "", "grid.rows: expected one S, found 0"),
         ("...G\n.##.\nS...", "walls: []\n", "walls: unknown key"),
-        ("...G\n####\nS...", "", "goal: cannot be reached from the start: the robot needs gaps of 23 cm between walls"),
+        ("...G\n####\nS...", "", "goal: cannot be reached from the start: the robot needs gaps of 28 cm between walls"),
     ],
 )
 def test_grid_errors(tmp_path: Path, rows: str, extra: str, expected: str) -> None:

@@ -93,16 +93,16 @@ GEOMETRY_ERRORS = [
     (set_in("goal.y", -1), "goal.y: -1 is outside bounds [0, 240]"),
     (set_in("walls.0.3", 250), "walls[0][3]: 250 is outside bounds [0, 240]"),
     (set_in("walls", [[80, 0, 80, 160], [10, 10, 10, 10]]), "walls[1]: wall has zero length"),
-    (set_in("start.x", 85), "start: (85, 30) is 5 cm from walls[0]; the robot's centre needs 12.5 cm"),
-    (set_in("start.x", 5), "start: (5, 30) is 5 cm from the boundary; the robot's centre needs 12.5 cm"),
-    # 15 cm from the wall clears the 12.5 cm radius, but the 30 cm long body facing the wall does not fit.
-    (set_in("start", {"x": 65, "y": 100, "heading": 0}), "start: the robot's body at heading 0° overlaps walls[0]"),
+    (set_in("start.x", 85), "start: (85, 30) is 5 cm from walls[0]; the robot's centre needs 15 cm"),
+    (set_in("start.x", 5), "start: (5, 30) is 5 cm from the boundary; the robot's centre needs 15 cm"),
+    # 17 cm from the wall clears the 15 cm radius, but the 35 cm long footprint facing the wall does not fit.
+    (set_in("start", {"x": 63, "y": 100, "heading": 0}), "start: the robot's body at heading 0° overlaps walls[0]"),
     (set_in("goal", {"x": 80, "y": 100, "radius": 25}), "goal: centre (80, 100) is inside walls[0]"),
     (set_in("goal", {"x": 40, "y": 50, "radius": 25}),
      "start: (40, 30) is inside the goal circle (20 cm from its centre, radius 25): every episode would end before its first step"),
     (
         set_in("walls", [[80, 0, 80, 240]]),
-        "goal: cannot be reached from the start: the robot needs gaps of 23 cm between walls",
+        "goal: cannot be reached from the start: the robot needs gaps of 28 cm between walls",
     ),
 ]
 
@@ -114,18 +114,18 @@ def test_geometry_errors(make_maze: MakeMaze, edit: Any, expected: str) -> None:
 
 
 def test_body_check_uses_the_heading(make_maze: MakeMaze) -> None:
-    # The pose rejected above, turned 90°, leaves 65 - 11.5 - 1 = 2.5 cm to the wall's face.
-    load_maze(make_maze(start={"x": 65, "y": 100, "heading": 90}))
+    # The pose rejected above, turned 90°, leaves 80 - 63 - 14 - 1 = 2 cm to the wall's face.
+    load_maze(make_maze(start={"x": 63, "y": 100, "heading": 90}))
 
 
-@pytest.mark.parametrize(("gap", "ok"), [(20, False), (27, True), (40, True)])
+@pytest.mark.parametrize(("gap", "ok"), [(20, False), (27, False), (32, True), (40, True)])
 def test_reachability_respects_the_robot_width(make_maze: MakeMaze, gap: float, ok: bool) -> None:
-    """A wall leaving a gap at the top: the 23 cm wide robot fits through 27 cm, not 20 cm."""
+    """A wall leaving a gap at the top: the 28 cm wide footprint fits through 32 cm, not 27 cm."""
     path = make_maze(walls=[[80, 0, 80, 240 - gap]])
     if ok:
         load_maze(path)
     else:
-        assert error_of(path).endswith("goal: cannot be reached from the start: the robot needs gaps of 23 cm between walls")
+        assert error_of(path).endswith("goal: cannot be reached from the start: the robot needs gaps of 28 cm between walls")
 
 
 def test_source_is_the_path_as_given(make_maze: MakeMaze, monkeypatch: pytest.MonkeyPatch) -> None:

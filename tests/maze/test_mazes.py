@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from dogbot import robot
 from dogbot.maze.freespace import geodesic_distance_field, occupancy, reachable
 from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Maze
@@ -47,7 +48,7 @@ def test_the_robot_can_turn_round_all_along_the_path(name: str) -> None:
     would not get through: the corridors are what guide a reactive program, and the
     second check shows the first one can tell."""
     maze = load_maze(MAZES / f"{name}.yaml")
-    half_diagonal = math.hypot(15, 11.5)
+    half_diagonal = math.hypot(robot.HALF_L, robot.HALF_W)
     assert reachable(maze, clearance=half_diagonal + maze.wall_thickness / 2)
     if not name.startswith("maze2"):  # the mazes 2 are the open ones
         assert not reachable(maze, clearance=30 + maze.wall_thickness / 2)

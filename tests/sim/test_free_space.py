@@ -96,7 +96,7 @@ def test_every_cycle_judged_contact_free_is_free_in_the_reference_physics():
                 self.near += 1
 
     sim = Checked(load_maze(MAZE1), SHIPPED_GAIT, reference=True)
-    for seed in range(16):
+    for seed in range(32):
         sim.reset(seed)
         for action in random_actions(seed, 80):
             sim.step(action)
@@ -170,7 +170,7 @@ def test_forward_gait_statistics_over_2000_steps_match_the_configured_means(refe
         lengths.append(math.hypot(new.x - obs.x, new.y - obs.y))
         obs = new
     forw = SHIPPED_GAIT.motions["FORW"]
-    assert (forw.step, forw.turn) == (12.0, -0.12306)  # the paper's measurement
+    assert forw.turn == pytest.approx(-0.12306, abs=0.0005)  # the twin's, trimmed to the paper's drift
     assert np.mean(turns) == pytest.approx(forw.turn, rel=0.05)
     assert np.mean(lengths) == pytest.approx(forw.step, rel=0.05)
     assert np.std(turns) == pytest.approx(forw.turn_sd, rel=0.15)  # the spread is really drawn

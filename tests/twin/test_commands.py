@@ -28,11 +28,15 @@ def test_gaits_writes_the_issue_json_and_a_usable_gait_block(tmp_path: Path) -> 
     assert list(figures) == ["LEFT", "BACK"] and all(set(f) == KEYS for f in figures.values())
     gait = RobotConfig.model_validate(yaml.safe_load(out.read_text())["robot"]).gait
     assert gait.LEFT.turn > 0.15 and gait.BACK.step < 0  # the twin's figures, not the defaults
-    assert gait.FORW.step == 12.0  # behaviours not measured keep their defaults
+    assert gait.FORW == RobotConfig().gait.FORW  # behaviours not measured keep their defaults
     assert "LEFT" in result.output and "drag" in result.output
-    # The default twin's sprawled feet stand outside the side bars, and the table says so.
-    assert "the touch bars reach 12.4 cm to the side and 15.9 cm ahead" in result.output
-    assert "cm past the side bars" in result.output and "cm past the front bar" in result.output
+    # The bars ring the default twin's feet; hips moved out put the feet past them, and the table says so.
+    assert "the touch bars reach 14.9 cm to the side and 18.4 cm ahead" in result.output
+    assert "past the" not in result.output
+    wide = CliRunner().invoke(main, ["twin", "gaits", "--cycles", "2", "--seeds", "1", "--behaviour", "LEFT",
+                                     "--set", "twin.leg.hip_y=4", "--set", "twin.leg.hip_x=15"])
+    assert wide.exit_code == 0, wide.output
+    assert "cm past the side bars" in wide.output and "cm past the front bar" in wide.output
 
 
 def test_gaits_refuses_non_twin_keys_without_a_config() -> None:

@@ -10,6 +10,7 @@ from pathlib import Path
 import pytest
 from click.testing import CliRunner
 
+from dogbot import robot
 from dogbot.cli import main
 from dogbot.config import ExperimentConfig
 from dogbot.episode.runner import EpisodeLimits, run_episode
@@ -50,18 +51,19 @@ def touched(sensors: tuple[bool, ...]) -> set[str]:
 
 @pytest.fixture(scope="module")
 def facing_wall() -> MazeTwin:
-    """Up the start corridor, the nose 3 cm short of its ceiling's face (y = 159): the feelers reach into it."""
-    return MazeTwin(started_at(30, 141, math.pi / 2), TwinSettings())
+    """Up the start corridor, the front bar's footprint edge 3 cm short of its ceiling's face (y = 159):
+    the feelers reach into it."""
+    return MazeTwin(started_at(30, 159 - 3 - robot.HALF_L, math.pi / 2), TwinSettings())
 
 
 def test_feelers_then_front_bar_fire_on_the_wall_and_the_wall_holds(facing_wall: MazeTwin) -> None:
     result = run_episode(Constant("FORW"), facing_wall, EpisodeLimits(max_steps=6), referee=facing_wall, seed=2)
     assert touched(result.start.sensors) == {"SL", "SR"}
     readings = [touched(s.after.sensors) for s in result.trajectory]
-    # The front feet meet the wall too, so the bar (0.9 cm reach) touches in some cycles' end poses, not all.
+    # The bar rings the front feet, so it touches in some cycles' end poses before a foot holds the robot off.
     assert {"SL", "SR", "TS1"} in readings and all(r <= {"SL", "SR", "TS1"} for r in readings)
-    # Pushed into the wall, the robot stays out of it: its nose at most at the wall's face.
-    assert all(s.after.y + 15 <= 159.5 for s in result.trajectory)
+    # Pushed into the wall, the robot stays out of it: the chassis' nose short of the wall's face by the feet.
+    assert all(s.after.y + robot.CHASSIS_LENGTH / 2 <= 159.5 - 1 for s in result.trajectory)
     assert all(abs(s.after.heading - math.pi / 2) < 0.3 for s in result.trajectory)
 
 
