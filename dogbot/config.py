@@ -42,11 +42,16 @@ class MotionConfig(Schema):
     turn: float = Field(allow_inf_nan=False)
     step_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
     turn_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
+    build_step_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
+    """The spread of the mean step from robot to robot; each episode draws its robot's."""
+    build_turn_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
+    """The spread of the mean turn from robot to robot (a calibrated robot is one robot: 0)."""
 
 
 def _shipped_motion(action: str) -> MotionConfig:
     m = SHIPPED_GAIT.motions[action]
-    return MotionConfig(step=m.step, turn=m.turn, step_sd=m.step_sd, turn_sd=m.turn_sd)
+    return MotionConfig(step=m.step, turn=m.turn, step_sd=m.step_sd, turn_sd=m.turn_sd,
+                        build_step_sd=m.build_step_sd, build_turn_sd=m.build_turn_sd)
 
 
 class GaitConfig(Schema):
@@ -95,7 +100,7 @@ class RobotConfig(Schema):
 
     def gait_model(self) -> GaitModel:
         motions = {
-            name: Motion(m.step, m.turn, m.step_sd, m.turn_sd)
+            name: Motion(m.step, m.turn, m.step_sd, m.turn_sd, m.build_step_sd, m.build_turn_sd)
             for name, m in (("FORW", self.gait.FORW), ("BACK", self.gait.BACK), ("LEFT", self.gait.LEFT), ("RIGHT", self.gait.RIGHT))
         }
         return GaitModel(motions, self.distribution)

@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 
-from dogbot.config import ExperimentConfig, check_maze_exists
+from dogbot.config import ExperimentConfig, RandomizeConfig, check_maze_exists
 from dogbot.episode.body import Body, Controller, Referee
 from dogbot.episode.fitness import FitnessFunction, paper_fitness
 from dogbot.episode.runner import Episode, EpisodeLimits, EpisodeResult, run_episode
@@ -33,7 +33,7 @@ from dogbot.errors import ConfigError
 from dogbot.maze.freespace import geodesic_distance_field
 from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Maze
-from dogbot.sim.randomize import episode_gait
+from dogbot.sim.randomize import episode_gait, has_builds
 from dogbot.sim.simulator import MazeSim
 from dogbot.twin.engine import mujoco
 from dogbot.twin.maze_body import MazeTwin
@@ -189,10 +189,14 @@ class Experiment:
         # The simulator itself, or the one a simulated robot drives through its link or its
         # brain board (--port sim, brain-sim): the same robot, so the same drawn gait.
         sim = body if isinstance(body, MazeSim) else getattr(body, "simulator", None)
-        if randomize is not None and isinstance(sim, MazeSim):
+        if not isinstance(sim, MazeSim):
+            return
+        gait = self.config.robot.gait_model()
+        if randomize is not None or has_builds(gait):
             # The episode's own robot: gait means drawn from its seed (the
             # simulator's noise stream is left as it is).
-            sim.gait = episode_gait(self.config.robot.gait_model(), randomize.step, randomize.turn, seed)
+            envelope = randomize or RandomizeConfig()
+            sim.gait = episode_gait(gait, envelope.step, envelope.turn, seed)
 
     def fitness(self, result: EpisodeResult) -> float:
         if self.score is not None:

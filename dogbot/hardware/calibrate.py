@@ -43,6 +43,9 @@ class Observation:
     behaviour: str
     start: tuple[float, float, float]  # x cm, y cm, heading rad
     end: tuple[float, float, float]
+    robot: int = 0
+    """Which robot walked the cycle: a real robot's cycles are all one robot's; the twin's
+    noise seeds are robots of their own."""
 
 
 @dataclass(frozen=True)
@@ -57,10 +60,17 @@ class Estimate:
 
 @dataclass(frozen=True)
 class BehaviourFit:
+    """``step`` and ``turn``: the mean over all cycles and the spread from cycle to cycle
+    of one robot (pooled over the robots); ``build_step_sd`` and ``build_turn_sd``: the
+    spread of the robots' means (0 with one robot)."""
+
     behaviour: str
     n: int
     step: Estimate
     turn: Estimate
+    robots: int = 1
+    build_step_sd: float = 0.0
+    build_turn_sd: float = 0.0
 
 
 def wrap(angle: float) -> float:
@@ -143,16 +153,37 @@ def _estimate(values: list[float]) -> Estimate:
     return Estimate(statistics.fmean(values), sd / math.sqrt(n), sd, sd / math.sqrt(2 * (n - 1)))
 
 
+def _split(by_robot: list[list[float]]) -> tuple[Estimate, float]:
+    """The values' mean with the cycle-to-cycle spread pooled within the robots, and the
+    spread of the robots' true means (one-way random effects: the variance of the robots'
+    sample means less what their own cycles' spread puts into it, at least 0)."""
+    if len(by_robot) == 1:
+        return _estimate(by_robot[0]), 0.0
+    values = [v for robot in by_robot for v in robot]
+    n, robots = len(values), len(by_robot)
+    means = [statistics.fmean(robot) for robot in by_robot]
+    within = math.sqrt(sum((v - m) ** 2 for robot, m in zip(by_robot, means) for v in robot) / (n - robots))
+    between = statistics.variance(means) - within**2 * statistics.fmean(1 / len(robot) for robot in by_robot)
+    build = math.sqrt(max(between, 0.0))
+    mean_se = math.sqrt(build**2 / robots + within**2 / n)
+    return Estimate(statistics.fmean(values), mean_se, within, within / math.sqrt(2 * (n - robots))), build
+
+
 def fit(observations: list[Observation], source: str | Path = "observations") -> list[BehaviourFit]:
     """One fit per behaviour that has observations, in ``ACTIONS`` order."""
     fits = []
     for behaviour in ACTIONS:
-        motions = [cycle_motion(o.start, o.end) for o in observations if o.behaviour == behaviour]
-        if not motions:
+        mine = [o for o in observations if o.behaviour == behaviour]
+        if not mine:
             continue
-        if len(motions) < 2:
+        by_robot: dict[int, list[tuple[float, float]]] = {}
+        for o in mine:
+            by_robot.setdefault(o.robot, []).append(cycle_motion(o.start, o.end))
+        if len(mine) - len(by_robot) < 1:
             raise ConfigError(f"{behaviour}: one observation cannot give a spread; measure at least 2 cycles", source=source)
-        fits.append(BehaviourFit(behaviour, len(motions), _estimate([m[0] for m in motions]), _estimate([m[1] for m in motions])))
+        step, build_step = _split([[m[0] for m in robot] for robot in by_robot.values()])
+        turn, build_turn = _split([[m[1] for m in robot] for robot in by_robot.values()])
+        fits.append(BehaviourFit(behaviour, len(mine), step, turn, len(by_robot), build_step, build_turn))
     return fits
 
 
@@ -169,6 +200,11 @@ def robot_block(fits: list[BehaviourFit], source: str, *, made_by: str = "dogbot
             f"      step_sd: {f.step.sd:.4f}  # +- {f.step.sd_se:.4f}",
             f"      turn_sd: {f.turn.sd:.6f}  # +- {f.turn.sd_se:.6f}",
         ]
+        if f.robots > 1:
+            lines += [
+                f"      build_step_sd: {f.build_step_sd:.4f}  # robot to robot, over {f.robots} robots",
+                f"      build_turn_sd: {f.build_turn_sd:.6f}",
+            ]
     text = "\n".join(lines) + "\n"
     try:  # never write a block the config rejects
         RobotConfig.model_validate(yaml.safe_load(text)["robot"])

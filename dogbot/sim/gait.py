@@ -33,12 +33,17 @@ through (tests/sim/test_simulator.py, with the limit set to each); 10 keeps a ma
 
 @dataclass(frozen=True)
 class Motion:
-    """Mean motion of one gait cycle and its standard deviations."""
+    """Mean motion of one gait cycle and its standard deviations: ``step_sd`` and
+    ``turn_sd`` from cycle to cycle of one robot, ``build_step_sd`` and ``build_turn_sd``
+    of the means from robot to robot (each episode is one robot, drawn from its seed:
+    ``dogbot.sim.randomize.episode_gait``)."""
 
     step: float
     turn: float
     step_sd: float = 0.0
     turn_sd: float = 0.0
+    build_step_sd: float = 0.0
+    build_turn_sd: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -64,10 +69,11 @@ class GaitModel:
 def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, turn_scale: float = 1.0) -> float:
     """The farthest any point of the robot can move in one cycle of ``motion`` (cm):
     the step plus the turn's arc at the robot's reach, each at its mean (scaled by
-    the per-episode envelope, at most ``1 + randomize``) plus its noise's reach."""
+    the per-episode envelope, at most ``1 + randomize``) plus its build's and its
+    noise's reach."""
     reach = NOISE_REACH[distribution]
-    step = abs(motion.step) * step_scale + reach * motion.step_sd
-    turn = abs(motion.turn) * turn_scale + reach * motion.turn_sd
+    step = abs(motion.step) * step_scale + reach * (motion.build_step_sd + motion.step_sd)
+    turn = abs(motion.turn) * turn_scale + reach * (motion.build_turn_sd + motion.turn_sd)
     return step + robot.REACH * turn
 
 
@@ -94,8 +100,14 @@ other behaviours those of a sprawled twin); a run folder keeps its own gait in
 config.yaml.
 
 The spreads are the twin's too: the paper says its simulator adds random
-variation but gives no figure. ``dogbot calibrate`` replaces all of it with a
-real robot's measurements. The spreads are over all 20 robots' cycles, so they hold
-the robot-to-robot differences as well as the cycle-to-cycle ones."""
+variation but gives no figure. They are over all 20 robots' cycles, so they hold the
+robot-to-robot differences as well as the cycle-to-cycle ones, and every cycle draws
+afresh: the build spreads are 0. ``dogbot twin gaits -o`` writes the two apart
+(FORW: a robot's turn varies by 0.056 rad from cycle to cycle, and the robots' mean
+turns by 0.037 rad, 30 % of the drift), and a config that sets them makes every episode
+one robot drawn from them (``dogbot.sim.randomize``), as every twin episode is a robot
+of its own; docs/twin.md, "Robots that differ", says what that does to the mazes.
+``dogbot calibrate`` replaces all of it with a real robot's measurements, and a real
+robot is one robot: its build spreads are 0."""
 
 assert tuple(SHIPPED_GAIT.motions) == ACTIONS

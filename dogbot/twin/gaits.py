@@ -50,6 +50,8 @@ class BehaviourGait:
     behaviour: str
     cycles: list[tuple[Pose, Pose]] = field(default_factory=list)
     """(start, end) pose of every measured cycle: x, y cm, heading rad."""
+    robots: list[int] = field(default_factory=list)
+    """Which robot walked each cycle: its noise seed (a robot stood up after a fall is a fresh one)."""
     max_roll_deg: float = 0.0
     max_pitch_deg: float = 0.0
     falls: int = 0
@@ -158,3 +160,4 @@ def _walk(walker: Walker, gait: BehaviourGait, observer: _Observer, behaviour: s
             walker.reset(seed + restarts)  # stood up again: a fresh robot
             continue
         gait.cycles.append((start, walker.pose()))
+        gait.robots.append(seed + restarts)

@@ -56,7 +56,8 @@ def table(gaits: dict[str, BehaviourGait]) -> list[str]:
 
 def gait_block(gaits: dict[str, BehaviourGait], source: str) -> str:
     """The ``robot:`` block with each behaviour's step and turn, fitted as ``dogbot calibrate`` fits."""
-    observations = [Observation(name, start, end) for name, gait in gaits.items() for start, end in gait.cycles]
+    observations = [Observation(name, start, end, robot)
+                    for name, gait in gaits.items() for (start, end), robot in zip(gait.cycles, gait.robots)]
     return robot_block(fit(observations, source), source, made_by="dogbot twin gaits")
 
 

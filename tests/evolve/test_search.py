@@ -7,6 +7,7 @@ import json
 import math
 import random
 
+import numpy as np
 import pytest
 
 from dogbot.config import load_config
@@ -19,6 +20,7 @@ from dogbot.evolve.racing import episode_bounds, evaluate_generation
 from dogbot.evolve.scoring import Evaluation, Trial
 from dogbot.evolve.selection import lexicase_parents, ranked
 from dogbot.experiment import Experiment
+from dogbot.gp.controller import controller_for
 from dogbot.sim.randomize import episode_gait
 
 from .conftest import REPO, write_config
@@ -310,3 +312,25 @@ def test_the_hall_of_fame_is_the_best_distinct_behaviours_not_a_window_of_copies
     assert chosen[0] == 44 and chosen[4] == 56  # the smallest copies
     tied = best_distinct(["x", "y", "z"], [6, 4, 4], [(1.0,)] * 3, 2)
     assert tied == [1, 2]  # equals: the smaller first, then population order
+
+
+def test_each_episode_is_one_robot_drawn_from_the_build_spread(tmp_path):
+    """A config's build spreads make every episode's means its own robot's, from its seed:
+    over many seeds the robots' FORW turns spread by build_turn_sd around the gait's mean,
+    a robot keeps its means for the whole episode, and the cycle noise is left as it was."""
+    robot = {"gait": {"FORW": {"step": 10.0, "turn": -0.12, "step_sd": 0.0, "turn_sd": 0.0, "build_turn_sd": 0.04}}}
+    config = load_config(write_config(tmp_path, robot=robot))
+    base = config.robot.gait_model()
+    turns = np.array([episode_gait(base, 0.0, 0.0, seed).motions["FORW"].turn for seed in range(4000)])
+    assert turns.mean() == pytest.approx(-0.12, abs=0.003)
+    assert turns.std() == pytest.approx(0.04, rel=0.06)
+    assert episode_gait(base, 0.0, 0.0, 7) == episode_gait(base, 0.0, 0.0, 7)
+    # The episode runner's simulator walks the drawn robot: with no cycle noise every FORW
+    # cycle of an episode turns by that robot's own turn, and two seeds give two robots.
+    experiment = Experiment.from_config(config)
+    for seed in (3, 4):
+        result = experiment.run(controller_for(("table", ("FORW",) * 64)), seed, record=True)
+        free = [b.after.heading - a.after.heading for a, b in zip(result.trajectory, result.trajectory[1:])
+                if not any(b.sensors_before) and not any(b.after.sensors)][:3]
+        assert free and free == pytest.approx([episode_gait(base, 0.0, 0.0, seed).motions["FORW"].turn] * len(free), abs=1e-6)
+    assert episode_gait(base, 0.0, 0.0, 3).motions["FORW"].turn != episode_gait(base, 0.0, 0.0, 4).motions["FORW"].turn

@@ -168,3 +168,23 @@ def test_a_byte_order_mark_before_the_header_is_read_past(tmp_path: Path) -> Non
     path.write_bytes("\ufeff".encode() + path.read_bytes())
     fits, _, _ = calibrate(path)
     assert fits[0].behaviour == "LEFT" and fits[0].turn.mean == pytest.approx(math.radians(16))
+
+
+def test_cycles_of_several_robots_split_into_a_robots_spread_and_the_builds() -> None:
+    """Robots whose mean turns differ by a known spread, each with its own cycle noise: the
+    fit gives the cycle-to-cycle spread within a robot and the robots' spread apart, and the
+    block it writes sets both; one robot's cycles have no build spread to give."""
+    from dogbot.hardware.calibrate import Observation, fit, robot_block
+
+    rng = np.random.default_rng(5)
+    robots = rng.normal(-0.12, 0.04, 300)  # each robot's own mean turn
+    observations = [Observation("FORW", (0.0, 0.0, 0.0), arc_end((0.0, 0.0, 0.0), 10.0 + rng.normal(0, 0.5), turn + rng.normal(0, 0.06)), r)
+                    for r, turn in enumerate(robots) for _ in range(20)]
+    (forw,) = fit(observations)
+    assert forw.robots == 300 and forw.n == 6000
+    assert forw.turn.sd == pytest.approx(0.06, rel=0.03) and forw.build_turn_sd == pytest.approx(np.std(robots), rel=0.08)
+    assert forw.step.sd == pytest.approx(0.5, rel=0.03) and forw.build_step_sd < 0.05
+    gait = RobotConfig.model_validate(yaml.safe_load(robot_block([forw], "obs.csv"))["robot"]).gait
+    assert gait.FORW.build_turn_sd == pytest.approx(forw.build_turn_sd, abs=1e-6) and gait.FORW.turn_sd == pytest.approx(0.06, rel=0.03)
+    (one,) = fit([o for o in observations if o.robot == 0])
+    assert one.robots == 1 and one.build_turn_sd == 0.0 and "build" not in robot_block([one], "obs.csv")

@@ -39,6 +39,16 @@ def test_gaits_writes_the_issue_json_and_a_usable_gait_block(tmp_path: Path) -> 
     assert "cm past the side bars" in wide.output and "cm past the front bar" in wide.output
 
 
+def test_gaits_writes_each_robots_spread_and_the_spread_between_robots(tmp_path: Path) -> None:
+    """Each noise seed is a robot: with several, the block sets the build spreads too."""
+    out = tmp_path / "gait.yaml"
+    result = CliRunner().invoke(main, ["twin", "gaits", "--cycles", "3", "--seeds", "3", "--behaviour", "FORW", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    forw = RobotConfig.model_validate(yaml.safe_load(out.read_text())["robot"]).gait.FORW
+    assert "over 3 robots" in out.read_text()
+    assert forw.build_step_sd > 0 and forw.turn_sd > 0  # (3 robots of 3 cycles: the turn's build spread may estimate 0)
+
+
 def test_gaits_refuses_non_twin_keys_without_a_config() -> None:
     result = CliRunner().invoke(main, ["twin", "gaits", "--set", "gp.population=3"])
     assert result.exit_code == 2
