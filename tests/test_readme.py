@@ -43,3 +43,17 @@ def test_the_readme_python_examples_run_and_use_the_custom_fitness(tmp_path: Pat
         terms = trial["terms"]
         expected = 1000.0 - terms["Time"] if terms["isGoal"] else -terms["minDistance"]
         assert trial["fitness"] == expected
+
+
+def test_the_readmes_config_block_gives_the_default_gait_and_gp_settings() -> None:
+    """The "Experiment config" block says it lists the defaults: its gait and GP sections must be them."""
+    import yaml
+
+    from dogbot.config import ExperimentConfig, RobotConfig
+
+    text = (REPO / "README.md").read_text()
+    section = text.split("\n### Experiment config\n", 1)[1]
+    block = yaml.safe_load(re.search(r"```yaml\n(.*?)```", section, re.S)[1])  # type: ignore[index]
+    assert RobotConfig.model_validate(block["robot"]) == RobotConfig()
+    defaults = ExperimentConfig.model_validate({"maze": "maze1"})
+    assert defaults.gp.model_dump() == {**defaults.gp.model_dump(), **block["gp"]}
