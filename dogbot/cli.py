@@ -18,7 +18,7 @@ from dogbot import __version__
 from dogbot.errors import DogbotError
 from dogbot.hardware.protocol import BOOT_BAUDS, LEGS
 from dogbot.limits import MAX_EPISODES, MAX_GENERATIONS, MAX_MAZES, MAX_STEPS, MAX_TRIALS, MAX_WORKERS
-from dogbot.vocabulary import ACTIONS, BODIES, SIM
+from dogbot.vocabulary import ACTIONS, BODIES
 
 F = TypeVar("F", bound=Callable[..., Any])
 
@@ -327,8 +327,9 @@ def replay(best, port, seed, maze, out, steps, show, sim_speed, trace) -> None: 
 @click.option("--skip-mazes", type=click.IntRange(min=0, max=MAX_MAZES * 100), default=0,
               help="With a maze family: leave out its first N test mazes, e.g. the run's evolution.validation.mazes, "
                    "where its winner was chosen (default 0).")
-@click.option("--body", "body_kind", type=click.Choice(BODIES), default=SIM, show_default=True,
-              help="Run the episodes in the pymunk simulator or on the MuJoCo twin (the 'twin' extra).")
+@click.option("--body", "body_kind", type=click.Choice(BODIES),
+              help="Run the episodes in the pymunk simulator or on the MuJoCo twin (the 'twin' extra); "
+                   "default: the config's evolution.validation.body (sim unless it says twin).")
 @click.option("--record", is_flag=True,
               help="With a maze family: store the figures in BEST (a run's best.json) as its held_out block, "
                    "which dogbot report compares across runs.")

@@ -186,6 +186,9 @@ class ValidationConfig(Schema):
     # keeps, and passes when the program passes (min_rate) in at least ``min_mazes`` of them.
     mazes: int = Field(20, ge=1, le=MAX_MAZES)
     min_mazes: float = Field(0.9, ge=0, le=1)
+    body: Literal["sim", "twin"] = "sim"
+    """Where candidates are validated: the simulator, or the MuJoCo twin (the ``twin``
+    extra), so that a run counts as solved only when the physical model walks its winner."""
 
 
 class EvolutionConfig(Schema):

@@ -32,12 +32,14 @@ share rejected (benchmarks/bench_solvable.py).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from collections.abc import Collection, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
+
 import numpy as np
 
 from dogbot.config import ExperimentConfig
@@ -259,11 +261,12 @@ def check_test_mazes(config: ExperimentConfig, source: str | Path, given: Collec
 
 def validation_experiments(experiment: Experiment) -> list[Experiment]:
     """Where a run's programs are validated: each of its mazes on its own; for a maze family,
-    its first ``evolution.validation.mazes`` test mazes."""
+    its first ``evolution.validation.mazes`` test mazes; on ``evolution.validation.body``."""
     config = experiment.config
+    body = config.evolution.validation.body
     if config.family is not None:
-        return held_out_experiments(config, config.evolution.validation.mazes)
-    return experiment.per_maze()
+        return held_out_experiments(config, config.evolution.validation.mazes, body)
+    return dataclasses.replace(experiment, body_kind=body).per_maze()
 
 
 def min_mazes(config: ExperimentConfig) -> float | None:

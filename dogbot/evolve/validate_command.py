@@ -31,7 +31,7 @@ from dogbot.programfile import load_program, program_from_text
 from dogbot.resources import resolve_config
 from dogbot.viz.draw import picture_format
 from dogbot.viz.fan import FanPanel, fan_plot
-from dogbot.vocabulary import SIM, TWIN
+from dogbot.vocabulary import TWIN
 
 
 def validate_command(
@@ -47,14 +47,16 @@ def validate_command(
     family: str | None = None,
     test_mazes: int | None = None,
     skip_mazes: int = 0,
-    body_kind: str = SIM,
+    body_kind: str | None = None,
     record: bool = False,
     echo: Callable[[str], Any] = print,
 ) -> ValidationResult:
     """Validate the program in ``spec`` (a program file), or the hand-written ``program``
     (tokens, e.g. ``"IF_NOT SL FORW LEFT"``) under ``config_file`` (a path or a shipped name);
     in ``mazes``, in the test mazes of ``family``, or in the program's own maze(s).
-    ``record``: store the family figures in the program's best.json (its held-out block)."""
+    ``record``: store the family figures in the program's best.json (its held-out block).
+    ``body_kind``: the simulator or the twin; by default the body its config validates on
+    (``evolution.validation.body``), so a run's own verdict is what it reproduces."""
     if family is not None and mazes:
         raise UsageError("--maze and --family both choose the mazes; give one", source="--family")
     if record and program is not None:
@@ -85,6 +87,7 @@ def validate_command(
     if in_family:  # --maze: those mazes instead
         config = family_config(loaded.config, family)
         config = with_overrides(config, overrides, "--set") if overrides else config
+        body_kind = body_kind or config.evolution.validation.body
         experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes,
                                            source=str(family) if family is not None else config_source,
                                            key_prefix="" if family is not None else key_prefix)
@@ -96,6 +99,7 @@ def validate_command(
         # --set maze=... replaces the maze as --maze does: the record's own maze file is not needed.
         config = loaded.config if "maze" in overrides and not mazes else loaded.maze_config(mazes)
         config = with_overrides(config, overrides, "--set") if overrides else config
+        body_kind = body_kind or config.evolution.validation.body
         # Every maze, each on its own.
         experiments = Experiment.from_config(config, config_source, key_prefix, body_kind).per_maze()
     settings_ = config.evolution.validation
@@ -113,8 +117,8 @@ def validate_command(
     if config.family is not None:
         for line in family_lines(result, settings_.min_rate, settings_.min_mazes, _row):
             echo(line)
-        # The record's validation ran in the simulator.
-        same_run = family is None and not overrides and body_kind == SIM and not skip_mazes
+        # The record's validation ran on the body its config names.
+        same_run = family is None and not overrides and body_kind == settings_.body and not skip_mazes
         verdict = same_as_record(stored, result, settings_.min_rate) if same_run else None
         if verdict:
             echo(verdict)
@@ -125,8 +129,8 @@ def validate_command(
     else:
         for line in report_lines(result, settings_.min_rate):
             echo(line)
-    # The record's validation ran in the simulator.
-    if (stored and body_kind == SIM and not config.family and not mazes and not overrides
+    # The record's validation ran on the body its config names.
+    if (stored and body_kind == settings_.body and not config.family and not mazes and not overrides
             and stored.get("trials") == result.trials and stored.get("seed") == result.seed):
         same = stored.get("successes") == result.successes
         echo(("reproduces" if same else "DIFFERS from") + f" the record's validation ({stored.get('successes')}/{stored['trials']})")
