@@ -95,7 +95,7 @@ offsets, foot friction)::
 FORW's stride is the twin's 9.96 cm, not the paper's 12: the simulator walks what
 the physical model walks (docs/twin.md, "The bars round the feet"), and no setting
 of the twin's servos that keeps it upright reaches 12 cm. The episodes keep the
-paper's 100 steps, so a robot walks 10 m where the paper's walked 12. Until 898a120 FORW's means were the paper's 12 cm (and, before 3915273, the
+paper's 100 steps, so a robot walks 10 m where the paper's walked 12. Before f89de91 FORW's means were the paper's 12 cm (and, until 3915273, the
 other behaviours those of a sprawled twin); a run folder keeps its own gait in
 config.yaml.
 
