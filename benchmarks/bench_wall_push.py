@@ -26,13 +26,12 @@ from sizes import parse_sizes
 
 from dogbot import robot
 from dogbot.config import load_config
-from dogbot.maze.model import Goal, Maze
+from dogbot.maze.model import Goal, Maze, Wall
 from dogbot.robot import Pose
 from dogbot.sim.simulator import MazeSim
 from dogbot.twin.maze_body import MazeTwin
 
 CONFIG = Path(__file__).resolve().parents[1] / "configs" / "maze1.yaml"
-Segment = tuple[float, float, float, float]
 WALL = 300.0
 GAP = 1.0  # cm between the footprint and the wall's face at the start
 
@@ -41,14 +40,14 @@ def options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, default=CONFIG, help="the gait and the twin's trim (default configs/maze1.yaml)")
 
 
-def facing(theta: float) -> tuple[Pose, list[Segment]]:
+def facing(theta: float) -> tuple[Pose, list[Wall]]:
     """Heading 90 deg - theta under the wall y = WALL, the footprint's highest front corner GAP below its face."""
     heading = math.pi / 2 - theta
     top = max(robot.HALF_L * math.sin(heading) + side * robot.HALF_W * math.cos(heading) for side in (1, -1))
     return Pose(WALL, WALL - 1 - GAP - top, heading), [(0.0, WALL, 2 * WALL, WALL)]
 
 
-def beside(side: int) -> tuple[Pose, list[Segment]]:
+def beside(side: int) -> tuple[Pose, list[Wall]]:
     """Heading up, the wall x = WALL on the robot's right (side -1) or left (side 1), GAP from the footprint."""
     return Pose(WALL + side * (1 + robot.HALF_W + GAP), 200.0, math.pi / 2), [(WALL, 0.0, WALL, 2 * WALL)]
 

@@ -19,6 +19,7 @@ its own, so ``robot.randomize`` and the gait model do not apply to it).
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 from pathlib import Path
 
 import math
@@ -33,6 +34,7 @@ from dogbot.errors import ConfigError
 from dogbot.maze.freespace import geodesic_distance_field
 from dogbot.maze.loader import load_maze
 from dogbot.maze.model import Maze
+from dogbot.sim.gait import GaitModel
 from dogbot.sim.randomize import episode_gait, has_builds
 from dogbot.sim.simulator import MazeSim
 from dogbot.twin.engine import mujoco
@@ -184,18 +186,25 @@ class Experiment:
         episode.begin(seed)
         return episode
 
+    @cached_property
+    def _drawn_robots(self) -> tuple[GaitModel, RandomizeConfig] | None:
+        """The gait each episode's robot is drawn from and the envelope it is drawn in; None
+        when every episode walks the config's gait as it is. Worked out once, not per episode."""
+        robot = self.config.robot
+        gait = robot.gait_model()
+        if robot.randomize is None and not has_builds(gait):
+            return None
+        return gait, robot.randomize or RandomizeConfig()
+
     def _ready(self, body: Body, seed: int) -> None:
-        randomize = self.config.robot.randomize
         # The simulator itself, or the one a simulated robot drives through its link or its
         # brain board (--port sim, brain-sim): the same robot, so the same drawn gait.
         sim = body if isinstance(body, MazeSim) else getattr(body, "simulator", None)
-        if not isinstance(sim, MazeSim):
-            return
-        gait = self.config.robot.gait_model()
-        if randomize is not None or has_builds(gait):
+        drawn = self._drawn_robots
+        if drawn is not None and isinstance(sim, MazeSim):
             # The episode's own robot: gait means drawn from its seed (the
             # simulator's noise stream is left as it is).
-            envelope = randomize or RandomizeConfig()
+            gait, envelope = drawn
             sim.gait = episode_gait(gait, envelope.step, envelope.turn, seed)
 
     def fitness(self, result: EpisodeResult) -> float:

@@ -34,12 +34,12 @@ def episode_gait(base: GaitModel, step: float, turn: float, seed: int | None) ->
     """The episode's robot: ``base`` with every behaviour's mean step scaled by (1 + u),
     u uniform in [-step, step], and its mean turn by (1 + v), v uniform in [-turn, turn];
     then its build's offsets added, ``build_step_sd`` and ``build_turn_sd`` times unit noise."""
-    n = len(base.motions)
-    rng = np.random.default_rng([_STREAM, 0 if seed is None else seed])
+    n, key = len(base.motions), 0 if seed is None else seed
+    rng = np.random.default_rng([_STREAM, key])
     factors = rng.uniform(-1.0, 1.0, (n, 2))
     builds = np.zeros((n, 2))
     if has_builds(base):
-        builds = base.unit_noise(np.random.default_rng([_BUILD_STREAM, 0 if seed is None else seed]), 2 * n).reshape(n, 2)
+        builds = base.unit_noise(np.random.default_rng([_BUILD_STREAM, key]), 2 * n).reshape(n, 2)
     motions = {
         name: Motion(m.step * (1 + step * f[0]) + m.build_step_sd * b[0], m.turn * (1 + turn * f[1]) + m.build_turn_sd * b[1],
                      m.step_sd, m.turn_sd)

@@ -61,9 +61,10 @@ class LegSettings(Schema):
     hip_x: float = Field(12.0, gt=0)
     """Hip axes sit at (+-hip_x, +-hip_y) from the body centre, at the chassis' mid height."""
     hip_y: float = Field(1.0, gt=0)
-    """1 cm: the legs stand under the chassis, their feet about 1.5 cm past the side
-    bars (9.5 put them 10 cm past, so a wall met a foot long before a bar;
-    docs/twin.md, "Legs under the chassis")."""
+    """1 cm: the legs stand under the chassis, their feet 13.5 cm from the centre line,
+    inside the bumper bars that ring the robot's footprint (``dogbot.robot``; with the
+    bars on the chassis they stood 1.5 cm past them, and 9.5 put them 10 cm past, so a
+    wall met a foot long before a bar; docs/twin.md, "Legs under the chassis")."""
     coxa: float = Field(3.5, ge=0)
     """Hip axis to shoulder axis (the shoulder servo's bracket), outwards."""
     femur: float = Field(6.0, gt=0)
