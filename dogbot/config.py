@@ -7,6 +7,7 @@ BACK)`` is 2, and the paper's "four layers" is ``init_depth: [2, 4]``.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import re
 from collections.abc import Sequence
@@ -30,7 +31,7 @@ from dogbot.limits import (
 )
 from dogbot.maze.family import MazeFamily
 from dogbot.resources import resolve_maze
-from dogbot.sim.gait import MAX_SUBSTEP_TRAVEL, SHIPPED_GAIT, GaitModel, Motion, cycle_travel
+from dogbot.sim.gait import DRIVE_FORCE, DRIVE_TORQUE, MAX_SUBSTEP_TRAVEL, SHIPPED_GAIT, GaitModel, Motion, cycle_travel, least_drive
 from dogbot.twin.settings import TwinSettings
 from dogbot.vocabulary import ACTIONS
 from dogbot.validation import SHA256_PATTERN, Schema, config_error_from, describe, read_yaml, unreadable_value
@@ -46,12 +47,15 @@ class MotionConfig(Schema):
     """The spread of the mean step from robot to robot; each episode draws its robot's."""
     build_turn_sd: float = Field(0.0, ge=0, allow_inf_nan=False)
     """The spread of the mean turn from robot to robot (a calibrated robot is one robot: 0)."""
+    max_force: float = Field(DRIVE_FORCE, gt=0, allow_inf_nan=False)
+    """How hard the legs push the body against an obstacle (kg cm/s^2): the drive's force limit."""
+    max_torque: float = Field(DRIVE_TORQUE, gt=0, allow_inf_nan=False)
+    """How hard they twist it (kg cm^2/s^2): the drive's torque limit."""
 
 
 def _shipped_motion(action: str) -> MotionConfig:
     m = SHIPPED_GAIT.motions[action]
-    return MotionConfig(step=m.step, turn=m.turn, step_sd=m.step_sd, turn_sd=m.turn_sd,
-                        build_step_sd=m.build_step_sd, build_turn_sd=m.build_turn_sd)
+    return MotionConfig(**dataclasses.asdict(m))
 
 
 class GaitConfig(Schema):
@@ -98,9 +102,22 @@ class RobotConfig(Schema):
             )
         return self
 
+    @model_validator(mode="after")
+    def _drive_keeps_up(self) -> "RobotConfig":
+        envelope = self.randomize or RandomizeConfig()
+        for name in ACTIONS:
+            motion = getattr(self.gait, name)
+            force, torque = least_drive(motion, self.distribution, self.cycle_seconds, self.substeps,
+                                        1 + envelope.step, 1 + envelope.turn)
+            for key, have, need in (("max_force", motion.max_force, force), ("max_torque", motion.max_torque, torque)):
+                if have < need:
+                    raise ValueError(f"gait.{name}.{key}: {have:g} cannot bring the robot to the cycle's speed within "
+                                     f"a substep; at least {need:.3g} (or more substeps)")
+        return self
+
     def gait_model(self) -> GaitModel:
         motions = {
-            name: Motion(m.step, m.turn, m.step_sd, m.turn_sd, m.build_step_sd, m.build_turn_sd)
+            name: Motion(**m.model_dump())
             for name, m in (("FORW", self.gait.FORW), ("BACK", self.gait.BACK), ("LEFT", self.gait.LEFT), ("RIGHT", self.gait.RIGHT))
         }
         return GaitModel(motions, self.distribution)

@@ -44,6 +44,8 @@ LENGTH: Final = 35.0
 WIDTH: Final = 28.0
 """The robot's footprint, the box round its feet: what meets a wall, and what the bars ring."""
 MASS: Final = 1.5  # kg
+MOMENT: Final = MASS * (LENGTH**2 + WIDTH**2) / 12
+"""kg cm^2: the simulated body's moment of inertia about its centre, a uniform box of the footprint."""
 
 HALF_L: Final = LENGTH / 2
 HALF_W: Final = WIDTH / 2

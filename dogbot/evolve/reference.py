@@ -7,15 +7,20 @@ radius), so when nothing touches, walking forward hugs the wall on the right;
 the programs turn only on contact, and one LEFT or RIGHT turns about 0.59 rad
 (the twin's gait, dogbot.sim.gait):
 
-- ``wall_follower`` (mazes 1 and 3): a right-wall follower. A wall on the
-  right feeler turns it left; a wall along its left bar (it has swung across
-  the corridor) turns it right, back towards the right wall; otherwise it walks
-  on. The front bar alone does not turn it: a front contact slides along the
-  wall, where a 0.55 rad left turn would overshoot.
+- ``feeler_follower`` (mazes 1 and 3): a right-wall follower on the feelers. A
+  wall on the right feeler turns it left; a wall on the left feeler (it has
+  swung across the corridor, or squared up to a wall ahead) turns it right,
+  back towards the right wall; otherwise it walks on.
 - ``left_on_contact`` (maze 2): any front contact turns it left.
+- ``wall_follower``: the feeler follower with the left bar in place of the left
+  feeler. It was mazes 1 and 3's reference until the simulator's walls had
+  friction (simulator model 4): meeting a wall at an angle, the robot now
+  squares up to it as the twin does, the left feeler touches before the left
+  bar, and the wall follower walks on into the wall (docs/twin.md, "At a wall").
+  Maze families still name it in their ``solvable`` filter.
 
 The ``-uturn`` mazes (``mazes/maze1-uturn.yaml``, ``maze2-uturn.yaml``) take the
-wall follower too: each has a U-turn to the right round a wall's free end with
+feeler follower too: each has a U-turn to the right round a wall's free end with
 the far wall too close for the drift, where left on contact walks back.
 
 They ship as program files (``programs/*.json``, written by
@@ -47,22 +52,26 @@ from dogbot.programfile import program_record
 from dogbot.resources import shipped
 
 WALL_FOLLOWER: Final = ["IF_NOT", "SR", "IF_NOT", "TS4", "FORW", "RIGHT", "LEFT"]
+FEELER_FOLLOWER: Final = ["IF_NOT", "SR", "IF_NOT", "SL", "FORW", "RIGHT", "LEFT"]
 LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
 
-REFERENCE_PROGRAMS: Final = {"maze1": WALL_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": WALL_FOLLOWER,
-                              "maze1-uturn": WALL_FOLLOWER, "maze2-uturn": WALL_FOLLOWER}
+REFERENCE_PROGRAMS: Final = {"maze1": FEELER_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": FEELER_FOLLOWER,
+                              "maze1-uturn": FEELER_FOLLOWER, "maze2-uturn": FEELER_FOLLOWER}
 """Maze name -> the token list of its reference program (strict typing). The two
 ``-uturn`` mazes are mazes 1 and 2 redesigned round a U-turn to the right, where
 left on contact walks back: random programs rarely solve them."""
 
 SHIPPED_PROGRAMS: Final = {
+    "maze1-feeler-follower": ("maze1", FEELER_FOLLOWER),
+    "maze3-feeler-follower": ("maze3", FEELER_FOLLOWER),
     "maze1-wall-follower": ("maze1", WALL_FOLLOWER),
     "maze2-left-on-contact": ("maze2", LEFT_ON_CONTACT),
     "maze3-wall-follower": ("maze3", WALL_FOLLOWER),
 }
 """Name -> (shipped config, tokens) of the program files in the shipped ``programs/``
-folder, which ``replay``, ``validate`` and ``flash-brain`` take by name."""
-NAMED_PROGRAMS: Final = {"wall_follower": WALL_FOLLOWER, "left_on_contact": LEFT_ON_CONTACT}
+folder, which ``replay``, ``validate`` and ``flash-brain`` take by name. The wall
+follower's files stay, so the names that the docs and earlier runs use still work."""
+NAMED_PROGRAMS: Final = {"wall_follower": WALL_FOLLOWER, "feeler_follower": FEELER_FOLLOWER, "left_on_contact": LEFT_ON_CONTACT}
 """The reference programs by name, as a maze family's ``solvable`` filter names them."""
 
 RANDOM_STREAM: Final = 3  # episode_seed stream of the random-program episodes

@@ -75,7 +75,7 @@ class SolvableSpec(Schema):
     """Keep a layout only when one of ``programs`` reaches the goal in at least ``min_rate``
     of ``trials`` probe episodes there (a selection of the generator's layouts)."""
 
-    programs: Annotated[list[Literal["wall_follower", "left_on_contact"]], Field(min_length=1)] = list(REFERENCE_NAMES)
+    programs: Annotated[list[Literal["wall_follower", "feeler_follower", "left_on_contact"]], Field(min_length=1)] = list(REFERENCE_NAMES)
     trials: int = Field(4, ge=1, le=MAX_TRIALS)
     min_rate: float = Field(0.5, gt=0, le=1)
 

@@ -31,12 +31,21 @@ into one at 15 cm a step leaves the robot on its side and 20 cm takes it
 through (tests/sim/test_simulator.py, with the limit set to each); 10 keeps a margin."""
 
 
+DRIVE_FORCE = 2.0e3
+DRIVE_TORQUE = 2.0e4
+"""The drive's limits where a behaviour states none (and while the robot stands,
+STOP): strong enough to accelerate the 1.5 kg body to gait speed within one
+substep, and finite, so that wall contacts (unlimited) always win."""
+
+
 @dataclass(frozen=True)
 class Motion:
     """Mean motion of one gait cycle and its standard deviations: ``step_sd`` and
     ``turn_sd`` from cycle to cycle of one robot, ``build_step_sd`` and ``build_turn_sd``
     of the means from robot to robot (each episode is one robot, drawn from its seed:
-    ``dogbot.sim.randomize.episode_gait``)."""
+    ``dogbot.sim.randomize.episode_gait``); and how hard the legs can drive the body
+    against an obstacle: ``max_force`` (kg cm/s^2) and ``max_torque`` (kg cm^2/s^2),
+    the limits of the simulator's drive joints while this behaviour runs."""
 
     step: float
     turn: float
@@ -44,6 +53,8 @@ class Motion:
     turn_sd: float = 0.0
     build_step_sd: float = 0.0
     build_turn_sd: float = 0.0
+    max_force: float = DRIVE_FORCE
+    max_torque: float = DRIVE_TORQUE
 
 
 @dataclass(frozen=True)
@@ -66,6 +77,19 @@ class GaitModel:
         return m.step + m.step_sd * z_step, m.turn + m.turn_sd * z_turn
 
 
+def least_drive(motion: Motion, distribution: str, cycle_seconds: float, substeps: int,
+                step_scale: float = 1.0, turn_scale: float = 1.0) -> tuple[float, float]:
+    """The smallest force and torque that bring the robot at rest to the fastest
+    cycle's speed and spin within one substep. Below them the drive lags the gait in
+    free space, where the simulator moves the robot along the gait's arc in closed
+    form (``dogbot.sim.freemotion``) as if it did not; so the config refuses them."""
+    reach = NOISE_REACH[distribution]
+    step = abs(motion.step) * step_scale + reach * (motion.build_step_sd + motion.step_sd)
+    turn = abs(motion.turn) * turn_scale + reach * (motion.build_turn_sd + motion.turn_sd)
+    per_second = substeps / cycle_seconds**2  # (cycle's travel / cycle_seconds) / substep's seconds
+    return robot.MASS * step * per_second, robot.MOMENT * turn * per_second
+
+
 def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, turn_scale: float = 1.0) -> float:
     """The farthest any point of the robot can move in one cycle of ``motion`` (cm):
     the step plus the turn's arc at the robot's reach, each at its mean (scaled by
@@ -77,12 +101,18 @@ def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, tur
     return step + robot.REACH * turn
 
 
+TURN_TORQUE = 5.0e4
+"""LEFT's and RIGHT's torque limit: turning in place, all four legs push round the
+body, and the twin turns almost freely beside a wall it rubs on (0.50 rad a cycle
+against 0.59 in the open); at DRIVE_TORQUE the simulator's robot jams there (0.04).
+Fitted to the twin at walls (benchmarks/bench_wall_push.py; docs/twin.md, "At a wall")."""
+
 SHIPPED_GAIT = GaitModel(
     {
         "FORW": Motion(step=9.96, turn=-0.12324, step_sd=0.78, turn_sd=0.0668),
         "BACK": Motion(step=-10.08, turn=0.1283, step_sd=0.71, turn_sd=0.0677),
-        "LEFT": Motion(step=-1.87, turn=0.5944, step_sd=1.03, turn_sd=0.0785),
-        "RIGHT": Motion(step=1.92, turn=-0.5864, step_sd=1.49, turn_sd=0.0690),
+        "LEFT": Motion(step=-1.87, turn=0.5944, step_sd=1.03, turn_sd=0.0785, max_torque=TURN_TORQUE),
+        "RIGHT": Motion(step=1.92, turn=-0.5864, step_sd=1.49, turn_sd=0.0690, max_torque=TURN_TORQUE),
     }
 )
 """Defaults: the MuJoCo twin's gait (docs/twin.md), the twin with its legs under the

@@ -17,9 +17,11 @@ evolution, validation and replay, for any number of workers:
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 
-from dogbot.sim.gait import GaitModel, Motion
+from dogbot.sim.gait import GaitModel
 
 _STREAM = 0x6A17  # keeps the envelope's draw apart from the simulator's noise of the same seed
 _BUILD_STREAM = 0xB11D  # and the build's apart from both
@@ -41,8 +43,8 @@ def episode_gait(base: GaitModel, step: float, turn: float, seed: int | None) ->
     if has_builds(base):
         builds = base.unit_noise(np.random.default_rng([_BUILD_STREAM, key]), 2 * n).reshape(n, 2)
     motions = {
-        name: Motion(m.step * (1 + step * f[0]) + m.build_step_sd * b[0], m.turn * (1 + turn * f[1]) + m.build_turn_sd * b[1],
-                     m.step_sd, m.turn_sd)
+        name: replace(m, step=m.step * (1 + step * f[0]) + m.build_step_sd * b[0],
+                      turn=m.turn * (1 + turn * f[1]) + m.build_turn_sd * b[1], build_step_sd=0.0, build_turn_sd=0.0)
         for (name, m), f, b in zip(base.motions.items(), factors, builds)
     }
     return GaitModel(motions, base.distribution)

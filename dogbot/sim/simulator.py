@@ -11,9 +11,11 @@ Action
     The cycle is driven through the physics over ``substeps`` steps, as in
     pymunk's top-down ``tank.py``: a kinematic control body moves along the
     drawn arc and drags the robot through a pivot and a gear joint of limited
-    force, so in free space the robot follows the arc while wall contacts
-    (frictionless, unlimited) stop or deflect it: pushed into a wall at an
-    angle it slides along it, and it never passes through.
+    force (each behaviour's own: ``Motion.max_force``, ``max_torque``), so in
+    free space the robot follows the arc while wall contacts (frictionless,
+    unlimited) stop or deflect it: pushed into a wall at an angle it slides
+    along it or, where the torque limit is low, squares up to it, and it never
+    passes through.
 
 Free space
     Where no wall is within reach of the whole cycle (the robot's shapes swept
@@ -51,14 +53,16 @@ from dogbot.robot import Observation
 from dogbot.sim.clearance import clearance_grid
 from dogbot.sim.drivecalls import ZERO, clear_bias, drive_calls, set_angle, set_position, set_spin, set_velocity
 from dogbot.sim.freemotion import glide
-from dogbot.sim.gait import SHIPPED_GAIT, GaitModel
+from dogbot.sim.gait import DRIVE_FORCE, DRIVE_TORQUE, SHIPPED_GAIT, GaitModel
 from dogbot.vocabulary import IDLE, SENSORS
 
-MODEL_VERSION = 3
+MODEL_VERSION = 4
 """Bumped whenever a change to the physics changes trajectories: a program
 record stores it, so a replay that no longer matches can say why.
 Model 3: free-space cycles in closed form (same arcs as model 2 to rounding;
-near walls the same solver, started from a pose that differs by rounding)."""
+near walls the same solver, started from a pose that differs by rounding).
+Model 4: the hull rubs on walls (WALL_FRICTION) and each behaviour has its own
+drive limits (Motion.max_force, max_torque); free-space cycles are model 3's."""
 
 WALL_TYPE = 1
 HULL_TYPE = 2
@@ -67,11 +71,6 @@ SENSOR_TYPE_BASE = 10  # sensor i has collision type SENSOR_TYPE_BASE + i
 _WALL_CATEGORY = 0b001
 _ROBOT_CATEGORY = 0b010
 _WALLS_ONLY = pymunk.ShapeFilter(mask=_WALL_CATEGORY)
-
-# Strong enough to accelerate the 1.5 kg body to gait speed within one substep,
-# and finite, so that wall contacts (unlimited) always win.
-DRIVE_FORCE = 2.0e3
-DRIVE_TORQUE = 2.0e4
 
 # Space steps with the drive stopped at the end of every cycle: the first
 # carries out the last substep's move (see step); the others let the contact
@@ -83,10 +82,14 @@ SETTLE_STEPS = 2
 # robot out of the wall, so correct about 90 % of an overlap per space step.
 COLLISION_BIAS = 1e-10
 
+WALL_FRICTION = 0.5
+"""The bumper frame on a wall: the twin's contact (its frame's 0.5 against the wall's 0.3;
+MuJoCo takes the larger). The friction is what squares a robot up to a wall it meets
+at an angle: rubbing along the wall, the front corner is held back."""
+
 NOISE_BLOCK = 128  # unit-noise values drawn at a time (two per cycle)
 
 _CLEAR = (False,) * len(SENSORS)
-_MOMENT = pymunk.moment_for_box(robot.MASS, (robot.LENGTH, robot.WIDTH))
 _set_shape_body = pymunk.Shape.body.fset
 _set_max_bias = pymunk.Constraint.max_bias.fset
 _set_max_force = pymunk.Constraint.max_force.fset
@@ -133,9 +136,9 @@ class MazeSim(MazeReferee):
         space.collision_bias = COLLISION_BIAS
         radius = self.maze.wall_thickness / 2
         for x1, y1, x2, y2 in self.maze.all_walls():
-            # Friction and elasticity stay at pymunk's default, 0: frictionless
-            # walls let the robot slide along them, and nothing bounces.
             wall = pymunk.Segment(space.static_body, (x1, y1), (x2, y2), radius)
+            wall.friction = WALL_FRICTION  # the hull's is 1: pymunk multiplies the two
+            # Elasticity stays at pymunk's default, 0: nothing bounces.
             wall.collision_type = WALL_TYPE
             wall.filter = pymunk.ShapeFilter(categories=_WALL_CATEGORY)
             space.add(wall)
@@ -164,7 +167,7 @@ class MazeSim(MazeReferee):
         if self._robot and clear_bias(self.body):
             body, control = self.body, self.control
         else:
-            body = pymunk.Body(robot.MASS, _MOMENT)
+            body = pymunk.Body(robot.MASS, robot.MOMENT)
             control = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             for shape in self._shapes or self._make_shapes():
                 _set_shape_body(shape, body)
@@ -182,6 +185,8 @@ class MazeSim(MazeReferee):
         for joint, force in ((pivot, DRIVE_FORCE), (gear, DRIVE_TORQUE)):
             _set_max_bias(joint, 0.0)
             _set_max_force(joint, force)
+        self._joints = (pivot, gear)
+        self._limits = (DRIVE_FORCE, DRIVE_TORQUE)
         # One add: pymunk adds the bodies first, then the shapes and joints in this order.
         space.add(body, hull, control, pivot, gear, *sensors)
         self.control = control
@@ -195,6 +200,7 @@ class MazeSim(MazeReferee):
         robot_filter = pymunk.ShapeFilter(group=1, categories=_ROBOT_CATEGORY, mask=_WALL_CATEGORY)
         hull = pymunk.Poly(None, robot.HULL)
         hull.collision_type = HULL_TYPE
+        hull.friction = 1.0
         hull.filter = robot_filter
         sensors = []
         for index, name in enumerate(SENSORS):
@@ -233,12 +239,12 @@ class MazeSim(MazeReferee):
 
     def step(self, action: str) -> Observation:
         if action == IDLE:
-            length, turn = 0.0, 0.0
+            length, turn, limits = 0.0, 0.0, (DRIVE_FORCE, DRIVE_TORQUE)
         else:
             # GaitModel.motion, inlined: this runs once per step of every episode.
             z_step, z_turn = self._draw_noise()
             m = self.gait.motions[action]
-            length, turn = m.step + m.step_sd * z_step, m.turn + m.turn_sd * z_turn
+            length, turn, limits = m.step + m.step_sd * z_step, m.turn + m.turn_sd * z_turn, (m.max_force, m.max_torque)
         if not self.reference:
             calls = self._drive_calls
             position = calls.get_position(calls.body)
@@ -249,6 +255,11 @@ class MazeSim(MazeReferee):
                 if length or turn:
                     return self._glide(x, y, heading, length, turn)
                 return self.observe()
+        if limits != self._limits:
+            # Each behaviour pushes as hard as its legs can (Motion.max_force, max_torque).
+            self._limits = limits
+            for joint, force in zip(self._joints, limits):
+                _set_max_force(joint, force)
         self._drive(length, turn)
         return self.observe()
 

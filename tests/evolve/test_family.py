@@ -154,7 +154,7 @@ def test_advancing_the_same_handle_after_a_ctrl_c_equals_an_uninterrupted_run(tm
     from dogbot.evolve import robustness
     from dogbot.evolve.run import advance, prepare
 
-    config = family_config(tmp_path, seed=11, evolution={"memory": True})  # seed 11 screens candidates
+    config = family_config(tmp_path, seed=25, evolution={"memory": True})  # seed 25 screens candidates
     whole = prepare(config, out=tmp_path / "whole")
     advance(whole, 1)
     assert whole.state.validated  # the premise: there is a screening to interrupt

@@ -33,13 +33,13 @@ def experiment(name: str) -> Experiment:
     return Experiment.from_config(ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")}))
 
 
-# With the bars round the feet (the 35 x 28 cm footprint) and the twin's 9.96 cm stride the
-# references of mazes 1-3 reach 95-99 % on the benchmark's 100 seeds, the U-turn mazes' 86 % and
-# about 60 % (docs/reference-programs.md): the U-turn mazes are too tight for the footprint.
+# With walls that rub (simulator model 4) the feeler follower reaches the goal in 98 % of the
+# benchmark's 100 seeds in maze 1 and left on contact in 95 % in maze 2, but the feeler follower
+# only 93 % in maze 3 and 87 % and 72 % in the U-turn mazes (docs/reference-programs.md).
 # Redesigning them is part of the generalisation issue ("Search that matters"); strict, so
 # each mark goes once it holds.
-BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in the U-turn mazes with the footprint")
-FLOOR = {"maze2-uturn": 8}
+BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in maze 3 and the U-turn mazes (model 4)")
+FLOOR = {"maze2-uturn": 12}
 """Successes in TRIALS below which a reference program counts as broken; 15 unless given."""
 
 
@@ -50,7 +50,7 @@ def reference_successes(name: str) -> int:
     return validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS).successes
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n.endswith("-uturn") else n
+@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n not in ("maze1", "maze2") else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
     successes = reference_successes(name)
@@ -61,15 +61,15 @@ def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
 def test_reference_program_solves_its_maze_in_most_episodes(name: str) -> None:
     """Below the goal above, but still the maze's solution: a change that broke the
     program, the maze or the runner would take it far under its measured rate (maze 2's
-    U-turn maze: about 60 %)."""
+    U-turn maze: about 72 %)."""
     successes = reference_successes(name)
     assert successes >= FLOOR.get(name, 15), f"{name}: {successes}/{TRIALS}"
 
 
 def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
     """Where maze 1 turns right, the left feeler meets the next ceiling: turning left on
-    every contact (maze 2's program) walks back (6 of the benchmark's 100 episodes reach
-    the goal; turning left on the front bar alone gets round, docs/reference-programs.md)."""
+    every contact (maze 2's program) walks back (10 of the benchmark's 100 episodes reach
+    the goal; docs/reference-programs.md)."""
     result = validate([experiment("maze1")], program_key(LEFT_ON_CONTACT), TRIALS)
     assert result.successes <= 3
 
@@ -87,13 +87,13 @@ def test_turning_left_on_every_contact_walks_back_at_the_u_turn(name: str) -> No
     assert result.successes <= 2
 
 
-# Mazes 1-3 and the U-turn maze 1 hold such solvers with the footprint (maze 1: 0.72 % of
-# 10,000 random programs; docs/reference-programs.md): the generalisation issue's target
-# for the shipped mazes is open. Strict, so each mark goes once it holds.
+# Maze 2 holds such solvers (1.1 % of 10,000 random programs with simulator model 4;
+# docs/reference-programs.md): the generalisation issue's target for it is open. Strict, so
+# the mark goes once it holds.
 HOLDS_SOLVERS = pytest.mark.xfail(strict=True, reason="random populations of these mazes hold solvers")
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=HOLDS_SOLVERS) if n != "maze2-uturn" else n
+@pytest.mark.parametrize("name", [pytest.param(n, marks=HOLDS_SOLVERS) if n == "maze2" else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_a_random_population_holds_no_ready_solver(name: str) -> None:
     """The generalisation issue's target: a random initial population of 100 holds a
@@ -107,9 +107,9 @@ def test_a_random_population_holds_no_ready_solver(name: str) -> None:
 def test_random_solver_share_stops_early_without_changing_the_count() -> None:
     """A program's episodes stop once it cannot reach the rate: the share must be what
     running every episode of every program gives, and its first episodes the one-episode rate."""
-    # The U-turn maze 1 has random programs that reach the goal in 1, 3 and 4 of these 5
-    # episodes, so a threshold of 4 one hit off either way would count differently.
-    maze, programs, episodes, min_rate = experiment("maze1-uturn"), 150, 5, 0.8
+    # Maze 2 has random programs that reach the goal in 2, 4 and 5 of these 5 episodes, so
+    # a threshold of 4 one hit too high would count differently.
+    maze, programs, episodes, min_rate = experiment("maze2"), 150, 5, 0.8
     trees = random_population(make_pset("strict"), programs, 2, 4, random.Random(0))
     goals = [[maze.run(controller_for(behaviour_key(tree, "strict")), episode_seed(0, e, i, 3), record=False).is_goal
               for e in range(episodes)] for i, tree in enumerate(trees)]
@@ -130,8 +130,10 @@ def test_the_shipped_program_files_are_what_the_reference_programs_give_today() 
     from dogbot.evolve.reference import SHIPPED_PROGRAMS, reference_record
 
     assert sorted(p.stem for p in SHIPPED.glob("*.json")) == sorted(SHIPPED_PROGRAMS)
-    for name, (maze, tokens) in SHIPPED_PROGRAMS.items():
-        assert tokens == REFERENCE_PROGRAMS[maze]
+    # Every shipped config's reference has a file (the wall follower's stay beside them).
+    assert {(maze, tuple(REFERENCE_PROGRAMS[maze])) for maze in ("maze1", "maze2", "maze3")} <= {
+        (maze, tuple(tokens)) for maze, tokens in SHIPPED_PROGRAMS.values()}
+    for name in SHIPPED_PROGRAMS:
         stored = json.loads((SHIPPED / f"{name}.json").read_text())
         fresh = json.loads(json.dumps(reference_record(name)))
         assert {**stored, "dogbot_version": None} == {**fresh, "dogbot_version": None}, name
@@ -143,7 +145,7 @@ def test_replay_and_validate_take_a_shipped_program_by_name(tmp_path: Path, monk
     from dogbot.cli import main
 
     monkeypatch.chdir(tmp_path)  # nowhere near the shipped files
-    result = CliRunner().invoke(main, ["replay", "maze1-wall-follower"])
+    result = CliRunner().invoke(main, ["replay", "maze1-feeler-follower"])
     assert result.exit_code == 0, result.output
     assert "reproduces the stored episode fitness" in result.output
     result = CliRunner().invoke(main, ["validate", "maze2-left-on-contact", "--trials", "5"])
@@ -152,4 +154,5 @@ def test_replay_and_validate_take_a_shipped_program_by_name(tmp_path: Path, monk
     result = CliRunner().invoke(main, ["replay", "maze9-wall-follower"])
     assert result.exit_code == 1
     assert result.output.strip() == ("Error: maze9-wall-follower: no such file, and no shipped program of that name "
-                                     "(shipped: maze1-wall-follower, maze2-left-on-contact, maze3-wall-follower)")
+                                     "(shipped: maze1-feeler-follower, maze1-wall-follower, maze2-left-on-contact, "
+                                     "maze3-feeler-follower, maze3-wall-follower)")

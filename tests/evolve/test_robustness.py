@@ -186,12 +186,12 @@ def test_finalists_are_the_longest_survivors_of_screening_not_already_in_the_hal
 
 
 def test_finalists_join_the_ranking_of_best_by_validation_and_resume_unchanged(tmp_path, monkeypatch):
-    # A family run that screens and turns candidates away (seed 11); with a hall of fame of one,
+    # A family run that screens and turns candidates away (seed 25); with a hall of fame of one,
     # some drop out of it, as they do from the generalist's 10 (the premises are asserted).
     from dogbot.evolve import loop
 
     monkeypatch.setattr(loop, "HALL_OF_FAME_SIZE", 1)
-    config = family_config(tmp_path, seed=11, evolution={"best_by": "validation", "finalists": 2})
+    config = family_config(tmp_path, seed=25, evolution={"best_by": "validation", "finalists": 2})
     handle = prepare(config, out=tmp_path / "run")
     advance(handle, 1)
     state = handle.state
@@ -222,7 +222,7 @@ def test_finalists_take_best_by_validation_and_the_stopping_rule(tmp_path):
 
 @pytest.fixture(scope="module")
 def family_run(tmp_path_factory):
-    """A finished family run with a finalist (seed 11 screens and turns candidates away, and with
+    """A finished family run with a finalist (seed 25 screens and turns candidates away, and with
     a hall of fame of one some drop out of it); its folder, to copy."""
     from dogbot.evolve import loop
 
@@ -230,7 +230,7 @@ def family_run(tmp_path_factory):
     folder = tmp_path / "run"
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(loop, "HALL_OF_FAME_SIZE", 1)
-        advance(prepare(family_config(tmp_path, seed=11, evolution={"finalists": 1, "best_by": "validation"}),
+        advance(prepare(family_config(tmp_path, seed=25, evolution={"finalists": 1, "best_by": "validation"}),
                         out=folder), 1)
     return folder
 
