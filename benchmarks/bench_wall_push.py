@@ -9,10 +9,14 @@ cycle (rad, positive to the left) and the travel across (cm, over the
 cycles), the two bodies side by side (docs/twin.md, "Robots that differ",
 has the table and what it means for the programs).
 
-    python benchmarks/bench_wall_push.py [--seeds N] [--config FILE] [--quick]
+    python benchmarks/bench_wall_push.py [--seeds N] [--config FILE] [--fit] [--quick]
 
 The last line is the key figure: the largest difference between the two
-bodies' mean turns a cycle, and where.
+bodies' mean turns a cycle, and where. ``--fit`` also scans the simulator's
+torque limits (``robot.gait.*.max_torque``: FORW and BACK together, LEFT and
+RIGHT together) against the same twin figures, prints each pair's root-mean-square
+turn difference and ends with the best pair (the smaller torque of a tie): how the shipped TURN_TORQUE was
+chosen (docs/twin.md, "At a wall").
 """
 
 from __future__ import annotations
@@ -25,7 +29,7 @@ import numpy as np
 from sizes import parse_sizes
 
 from dogbot import robot
-from dogbot.config import load_config
+from dogbot.config import ExperimentConfig, load_config, with_overrides
 from dogbot.maze.model import Goal, Maze, Wall
 from dogbot.robot import Pose
 from dogbot.sim.simulator import MazeSim
@@ -38,6 +42,7 @@ GAP = 1.0  # cm between the footprint and the wall's face at the start
 
 def options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--config", type=Path, default=CONFIG, help="the gait and the twin's trim (default configs/maze1.yaml)")
+    parser.add_argument("--fit", action="store_true", help="scan the simulator's torque limits against the twin")
 
 
 def facing(theta: float) -> tuple[Pose, list[Wall]]:
@@ -61,24 +66,59 @@ def push(body, action: str, cycles: int, seed: int) -> tuple[float, float]:
     return (last.heading - first.heading) / cycles, last.x - first.x
 
 
+WALK_TORQUES = (5e3, 1e4, 2e4, 5e4)
+TURN_TORQUES = (2e4, 5e4, 1e5)
+
+
+def cases() -> list[tuple[str, Maze, str, int]]:
+    rows = [(f"nose {deg} deg off the normal, FORW", facing(math.radians(deg)), "FORW", 4) for deg in (0, 10, 20, 30, 45, 60)]
+    rows += [("a wall along its right side, FORW", beside(-1), "FORW", 6),
+             ("a wall along its left side, LEFT", beside(1), "LEFT", 3),
+             ("a wall along its left side, RIGHT", beside(1), "RIGHT", 3)]
+    return [(name, Maze("push", "", 2 * WALL, 2 * WALL, tuple(walls), start, Goal(2 * WALL - 10, 10.0, 5.0)), action, cycles)
+            for name, (start, walls), action, cycles in rows]
+
+
+def figures(make, seeds: int) -> list[np.ndarray]:  # type: ignore[no-untyped-def]
+    """Per case: the mean turn a cycle and travel across over ``seeds`` robots of the body ``make(maze)`` builds."""
+    out = []
+    for _, maze, action, cycles in cases():
+        body = make(maze)
+        out.append(np.array([push(body, action, cycles, seed) for seed in range(seeds)]).mean(axis=0))
+    return out
+
+
+def simulator(config: ExperimentConfig, walk: float | None = None, turn: float | None = None):  # type: ignore[no-untyped-def]
+    """The simulator's body maker, with the torque limits set where given."""
+    overrides = {f"robot.gait.{name}.max_torque": value for names, value in ((("FORW", "BACK"), walk), (("LEFT", "RIGHT"), turn))
+                 if value is not None for name in names}
+    gait = with_overrides(config, overrides, "--fit").robot.gait_model()
+    return lambda maze: MazeSim(maze, gait)
+
+
 def main() -> None:
     args = parse_sizes(__doc__, {"seeds": (10, 2, "noise seeds (robots) per case and body")}, options)
     config = load_config(args.config)
-    cases = [(f"nose {deg} deg off the normal, FORW", facing(math.radians(deg)), "FORW", 4) for deg in (0, 10, 20, 30, 45, 60)]
-    cases += [("a wall along its right side, FORW", beside(-1), "FORW", 6),
-              ("a wall along its left side, LEFT", beside(1), "LEFT", 3),
-              ("a wall along its left side, RIGHT", beside(1), "RIGHT", 3)]
+    twin = figures(lambda maze: MazeTwin(maze, config.twin), args.seeds)
+    sim = figures(simulator(config), args.seeds)
     print(f"{'case':<40} {'simulator: turn, across':>26} {'twin: turn, across':>26}   ({args.seeds} robots each)")
     worst = (0.0, "")
-    for name, (start, walls), action, cycles in cases:
-        maze = Maze("push", "", 2 * WALL, 2 * WALL, tuple(walls), start, Goal(2 * WALL - 10, 10.0, 5.0))
-        figures = []
-        for body in (MazeSim(maze, config.robot.gait_model()), MazeTwin(maze, config.twin)):
-            runs = np.array([push(body, action, cycles, seed) for seed in range(args.seeds)])
-            figures.append(runs.mean(axis=0))
-        (sim_turn, sim_x), (twin_turn, twin_x) = figures
+    for (name, *_), (sim_turn, sim_x), (twin_turn, twin_x) in zip(cases(), sim, twin):
         print(f"{name:<40} {sim_turn:+13.3f} rad {sim_x:+6.1f} cm {twin_turn:+13.3f} rad {twin_x:+6.1f} cm")
         worst = max(worst, (abs(sim_turn - twin_turn), name))
+    if args.fit:
+        def rms(rows: list[np.ndarray]) -> float:
+            return float(np.sqrt(np.mean([(s[0] - t[0]) ** 2 for s, t in zip(rows, twin)])))
+
+        print(f"rms turn difference (rad a cycle) by torque limit; config's: {rms(sim):.3f}")
+        scores = {}
+        for walk in WALK_TORQUES:
+            for turn in TURN_TORQUES:
+                scores[walk, turn] = rms(figures(simulator(config, walk, turn), args.seeds))
+                print(f"  FORW/BACK {walk:8.0f}  LEFT/RIGHT {turn:8.0f}  {scores[walk, turn]:.3f}")
+        walk, turn = min(scores, key=scores.get)
+        print(f"best torque limits: FORW/BACK {walk:.0f}, LEFT/RIGHT {turn:.0f} (rms turn difference {scores[walk, turn]:.3f} rad a cycle)")
+        return
     print(f"largest turn difference, simulator against twin: {worst[0]:.3f} rad a cycle ({worst[1]})")
 
 
