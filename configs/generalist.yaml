@@ -40,10 +40,10 @@
 # successful episodes took a median of 31 steps per metre and up to 213. In
 # the first 20 test mazes (10 episodes each, the old wall follower and gait) it passes (90 %)
 # in 8 at 100 per metre, 10 at 150, 12 at 200, and 10 at a flat 500 or 14 at
-# a flat 800 steps (mean rates 78-88 %). Solvable: only layouts the wall
+# a flat 800 steps (mean rates 78-88 %). Solvable: only layouts the feeler
 # follower or left-on-contact solve in 2 of 4 probe episodes are kept, which
-# is a selection (docs/maze-format.md,
-# "Maze families").
+# is a selection (docs/maze-format.md, "Maze families"); with simulator model 4
+# it rejects none of 200 (the wall follower, the filter before, 42).
 name: generalist
 seed: 1
 maze:
@@ -53,7 +53,7 @@ maze:
   train: [0, 999999]
   test: [1000000, 1999999]
   per_generation: 2
-  solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
+  solvable: {programs: [feeler_follower, left_on_contact], trials: 4, min_rate: 0.5}
 episode:
   max_steps: 800
   steps_per_metre: 200

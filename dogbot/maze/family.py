@@ -10,7 +10,7 @@ In a config, ``maze:`` may be a family instead of a file::
       test: [1000000, 1099999]   # the seeds validation runs in, in order
       per_generation: 4     # mazes per generation, shared by every program
       test_share: 0.25      # of the layouts, kept for testing only (by a hash of each layout)
-      solvable: {programs: [wall_follower, left_on_contact], trials: 4, min_rate: 0.5}
+      solvable: {programs: [feeler_follower, left_on_contact], trials: 4, min_rate: 0.5}
 
 Maze ``s`` of a family is ``dogbot maze generate --seed s`` with its columns and
 rows drawn (when given as ranges) from a generator of their own seeded by
@@ -47,8 +47,11 @@ from dogbot.validation import Schema, describe
 
 MAX_SEED = 2**63 - 1
 SIZE_STREAM = 0x51E  # keeps the size draw apart from the layout's own generator of the same seed
-REFERENCE_NAMES = ("wall_follower", "left_on_contact")
-"""The reference programs a ``solvable`` filter may name (dogbot.evolve.reference)."""
+ReferenceName = Literal["wall_follower", "feeler_follower", "left_on_contact"]
+"""The reference programs a ``solvable`` filter may name (dogbot.evolve.reference.NAMED_PROGRAMS)."""
+DEFAULT_FILTER = ("feeler_follower", "left_on_contact")
+"""A filter's programs unless it names its own: the shipped mazes' references since simulator
+model 4 (the wall follower, before it, rejects a fifth of the generalist's layouts there)."""
 
 Seed = Annotated[int, Field(ge=0, le=MAX_SEED)]
 
@@ -75,7 +78,7 @@ class SolvableSpec(Schema):
     """Keep a layout only when one of ``programs`` reaches the goal in at least ``min_rate``
     of ``trials`` probe episodes there (a selection of the generator's layouts)."""
 
-    programs: Annotated[list[Literal["wall_follower", "feeler_follower", "left_on_contact"]], Field(min_length=1)] = list(REFERENCE_NAMES)
+    programs: Annotated[list[ReferenceName], Field(min_length=1)] = list(DEFAULT_FILTER)
     trials: int = Field(4, ge=1, le=MAX_TRIALS)
     min_rate: float = Field(0.5, gt=0, le=1)
 

@@ -337,3 +337,13 @@ def test_the_nominal_episode_budget_counts_every_maze_of_a_generations_draw(tmp_
     run(path, tmp_path / "run")
     asked = sum(int(row["evaluations"]) + int(row["cache_hits"]) for row in log_rows(tmp_path / "run"))
     assert asked == nominal_budget(load_config(path)) == (14 + 18) * 1 * 2
+
+
+def test_a_filter_may_name_every_named_reference_program_and_no_other():
+    from typing import get_args
+
+    from dogbot.evolve.reference import NAMED_PROGRAMS
+    from dogbot.maze.family import DEFAULT_FILTER, ReferenceName
+
+    assert set(get_args(ReferenceName)) == set(NAMED_PROGRAMS)
+    assert set(DEFAULT_FILTER) <= set(NAMED_PROGRAMS)
