@@ -33,12 +33,12 @@ def experiment(name: str) -> Experiment:
     return Experiment.from_config(ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")}))
 
 
-# With walls that rub (simulator model 4) the feeler follower reaches the goal in 98 % of the
-# benchmark's 100 seeds in maze 1 and left on contact in 95 % in maze 2, but the feeler follower
-# only 93 % in maze 3 and 87 % and 72 % in the U-turn mazes (docs/reference-programs.md).
+# With walls that rub (simulator model 4) the references reach the goal in 98 %, 95 % and 98 % of
+# the benchmark's 100 seeds in mazes 1-3 (maze 3's start turned from 110 to 125 deg), but the
+# feeler follower only in 87 % and 72 % in the U-turn mazes (docs/reference-programs.md).
 # Redesigning them is part of the generalisation issue ("Search that matters"); strict, so
 # each mark goes once it holds.
-BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in maze 3 and the U-turn mazes (model 4)")
+BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in the U-turn mazes (model 4)")
 FLOOR = {"maze2-uturn": 12}
 """Successes in TRIALS below which a reference program counts as broken; 15 unless given."""
 
@@ -50,7 +50,7 @@ def reference_successes(name: str) -> int:
     return validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS).successes
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n not in ("maze1", "maze2") else n
+@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n.endswith("-uturn") else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
     successes = reference_successes(name)
