@@ -1,6 +1,7 @@
 """The shipped mazes against their reference programs, at full size.
 
-For each maze: the hand-written reference program (dogbot.evolve.reference) on
+For each maze, under its shipped config (configs/<maze>.yaml: the U-turn maze 1
+runs 150 steps): the hand-written reference program (dogbot.evolve.reference) on
 100 fresh validation seeds (target: at least 95 % reach the goal), and 10000
 random programs, one noisy episode each (target: at most 2 %), and the share of
 them that reach the goal in at least 90 % of 30 fresh episodes, the solvers a
@@ -29,7 +30,7 @@ from pathlib import Path
 
 from sizes import parse_sizes
 
-from dogbot.config import ExperimentConfig, parse_settings, with_overrides
+from dogbot.config import load_config, parse_settings, with_overrides
 from dogbot.evolve.reference import (
     LEFT_ON_CONTACT,
     REFERENCE_PROGRAMS,
@@ -41,7 +42,7 @@ from dogbot.evolve.validation import validate
 from dogbot.experiment import Experiment
 from dogbot.viz.fan import fan_plot
 
-MAZES = Path(__file__).resolve().parents[1] / "mazes"
+CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 POPULATION = 100  # the shipped configs' gp.population
 
 
@@ -59,7 +60,7 @@ def main() -> None:
     overrides = parse_settings(args.set)
     worst_reference, worst_random, worst_solvers = 1.0, 0.0, 0.0
     for name, tokens in sorted(REFERENCE_PROGRAMS.items()):
-        config = ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")})
+        config = load_config(CONFIGS / f"{name}.yaml")  # the maze's shipped config: its episode settings
         experiment = Experiment.from_config(with_overrides(config, overrides, "--set"))
         started = time.perf_counter()
         result = validate([experiment], program_key(tokens), args.trials, trajectories=args.fans is not None)

@@ -2,14 +2,18 @@
 # turn both ways.
 # The way on turns right round a wall's free end with the far wall too close
 # for the right drift, where a program that turns left on contact walks back.
-# Random programs rarely solve it (a random population of 100 holds a solver
-# with a chance of about 2 %, against 35 % in maze 1), so it shows what
-# evolution adds over random search; but its winners reach the goal on the
-# MuJoCo twin in only about a third of the episodes (README, "Results", "Mazes
-# random programs do not solve: the U-turn mazes"). Settings as configs/maze1.yaml.
+# Random programs rarely solve it: with simulator model 4 a random population
+# of 100 holds a solver with a chance of about 3 % (maze 1: 9.5 %), so it shows
+# what evolution adds over random search (docs/reference-programs.md).
+# 150 steps, not the paper's 100: its path is the longest of the shipped mazes
+# (378 cm), and the feeler follower takes a median of 84 steps, so at 100 it
+# ran out of time in 13 % of 100 episodes (3 % at 150). Otherwise the settings
+# of configs/maze1.yaml.
 name: maze1-uturn
 seed: 1
 maze: ../mazes/maze1-uturn.yaml
+episode:
+  max_steps: 150
 evolution:
   generations: 30
   trials: 3

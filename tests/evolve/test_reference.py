@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from dogbot.config import ExperimentConfig
+from dogbot.config import load_config
 from dogbot.evolve.reference import (
     LEFT_ON_CONTACT,
     REFERENCE_PROGRAMS,
@@ -25,20 +25,21 @@ from dogbot.gp.controller import behaviour_key, controller_for
 from dogbot.gp.population import random_population
 from dogbot.gp.primitives import make_pset
 
-MAZES = Path(__file__).resolve().parents[2] / "mazes"
+CONFIGS = Path(__file__).resolve().parents[2] / "configs"
 TRIALS = 20
 
 
 def experiment(name: str) -> Experiment:
-    return Experiment.from_config(ExperimentConfig.model_validate({"maze": str(MAZES / f"{name}.yaml")}))
+    """The maze under its shipped config (the U-turn maze 1's has 150 steps)."""
+    return Experiment.from_config(load_config(CONFIGS / f"{name}.yaml"))
 
 
 # With walls that rub (simulator model 4) the references reach the goal in 98 %, 95 % and 98 % of
-# the benchmark's 100 seeds in mazes 1-3 (maze 3's start turned from 110 to 125 deg), but the
-# feeler follower only in 87 % and 72 % in the U-turn mazes (docs/reference-programs.md).
-# Redesigning them is part of the generalisation issue ("Search that matters"); strict, so
-# each mark goes once it holds.
-BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in the U-turn mazes (model 4)")
+# the benchmark's 100 seeds in mazes 1-3 (maze 3's start turned from 110 to 125 deg) and in 97 %
+# in the U-turn maze 1 (150 steps), but the feeler follower only in 72 % in the U-turn maze 2
+# (docs/reference-programs.md). Redesigning it is part of the generalisation issue ("Search
+# that matters"); strict, so the mark goes once it holds.
+BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in the U-turn maze 2 (model 4)")
 FLOOR = {"maze2-uturn": 12}
 """Successes in TRIALS below which a reference program counts as broken; 15 unless given."""
 
@@ -50,7 +51,7 @@ def reference_successes(name: str) -> int:
     return validate([experiment(name)], program_key(REFERENCE_PROGRAMS[name]), TRIALS).successes
 
 
-@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n.endswith("-uturn") else n
+@pytest.mark.parametrize("name", [pytest.param(n, marks=BELOW_95) if n == "maze2-uturn" else n
                                   for n in sorted(REFERENCE_PROGRAMS)])
 def test_reference_program_reaches_the_goal_on_fresh_seeds(name: str) -> None:
     successes = reference_successes(name)
