@@ -16,7 +16,8 @@ import pydantic
 
 from dogbot.atomic import write_json
 from dogbot.errors import ConfigError
-from dogbot.evolve.checkpoint import Entry, Verdict
+from dogbot.sim.simulator import MODEL_VERSION
+from dogbot.evolve.checkpoint import Entry, Verdict, check_simulator_model
 from dogbot.evolve.logrow import LogRow
 from dogbot.validation import Schema, config_error_from, describe, read_json
 
@@ -50,7 +51,7 @@ def can_resume(state: BaselineState) -> bool:
 
 
 def save(path: Path, state: BaselineState) -> None:
-    write_json(path, {"format": FORMAT, "version": VERSION, **asdict(state)})
+    write_json(path, {"format": FORMAT, "version": VERSION, "simulator_model": MODEL_VERSION, **asdict(state)})
 
 
 def is_baseline(data: Any) -> bool:
@@ -66,6 +67,7 @@ def load(path: Path) -> BaselineState:
     if data.get("version") != VERSION:
         raise ConfigError(f"unsupported version {data.get('version')!r}, expected {VERSION}", source=path, key="version")
     data = {k: v for k, v in data.items() if k not in ("format", "version")}
+    check_simulator_model(data, path)
     try:
         _Schema.model_validate(data)
     except pydantic.ValidationError as error:

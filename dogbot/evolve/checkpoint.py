@@ -19,6 +19,7 @@ from dogbot.errors import ConfigError
 from dogbot.evolve.logrow import LogRow
 from dogbot.evolve.scoring import Evaluation
 from dogbot.programfile import ReadBack, ValidationBlock
+from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.validation import Schema, config_error_from, describe, read_json
 
 CHECKPOINT_VERSION = 1
@@ -56,7 +57,18 @@ class RunState:
 
 
 def save(path: Path, state: RunState) -> None:
-    write_json(path, {"checkpoint_version": CHECKPOINT_VERSION, **asdict(state)})
+    write_json(path, {"checkpoint_version": CHECKPOINT_VERSION, "simulator_model": MODEL_VERSION, **asdict(state)})
+
+
+def check_simulator_model(data: dict[str, Any], path: Path) -> None:
+    """Refuse to go on with a run the simulator has changed under: its remaining generations would
+    walk other trajectories than its first, so the resumed run would equal no uninterrupted one.
+    Checkpoints from before the field (simulator model 3 or earlier) have none."""
+    found = data.pop("simulator_model", None)
+    if found != MODEL_VERSION:
+        made = f"simulator model {found}" if found is not None else "a simulator model before 4"
+        raise ConfigError(f"made with {made}, this is model {MODEL_VERSION}: resumed, its generations would walk "
+                          "other trajectories; resume it with the dogbot that made it", source=path, key="simulator_model")
 
 
 def load(path: Path) -> RunState:
@@ -67,6 +79,7 @@ def load(path: Path) -> RunState:
         found = data.get("checkpoint_version")
         raise ConfigError(f"unsupported version {found!r}, expected {CHECKPOINT_VERSION}", source=path, key="checkpoint_version")
     data.pop("checkpoint_version")
+    check_simulator_model(data, path)
     try:
         _CheckpointSchema.model_validate(data)
     except pydantic.ValidationError as error:

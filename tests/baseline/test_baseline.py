@@ -295,3 +295,13 @@ def test_a_budget_of_one_scoring_leaves_a_learner_nothing_to_train_in(tmp_path, 
     else:  # random tables are only scored: one scoring is a run
         assert result.exit_code == 0, result.output
         assert (tmp_path / "r" / "best.json").is_file()
+
+
+def test_a_baseline_run_the_simulator_changed_under_is_refused_on_resume(tmp_path):
+    folder = run("random", tmp_path / "run")
+    checkpoint = folder / "checkpoint.json"
+    checkpoint.write_text(json.dumps({**json.loads(checkpoint.read_text()), "simulator_model": 3}))
+    result = CliRunner().invoke(main, ["baseline", "random", "--resume", str(folder), "--quiet"])
+    assert (result.exit_code, result.output) == (1, (
+        f"Error: {checkpoint}: simulator_model: made with simulator model 3, this is model 4: resumed, its "
+        "generations would walk other trajectories; resume it with the dogbot that made it\n"))

@@ -329,7 +329,7 @@ def test_a_run_that_did_not_stop_on_a_solution_is_not_called_solved(small_config
     from dogbot.evolve.checkpoint import RunState
     from dogbot.evolve.run_view import summary
 
-    state = RunState(**{k: v for k, v in _finished_run(small_config, tmp_path / "run").items() if k != "checkpoint_version"})
+    state = RunState(**{k: v for k, v in _finished_run(small_config, tmp_path / "run").items() if k not in ("checkpoint_version", "simulator_model")})
     assert state.finished == "generations" and state.best is not None
     state.best["validation"]["passed"] = True
     first = summary(state, str(tmp_path / "run")).splitlines()[0]
@@ -341,7 +341,7 @@ def test_the_summary_says_when_the_best_is_a_finalist(small_config: Path, tmp_pa
     from dogbot.evolve.checkpoint import RunState
     from dogbot.evolve.run_view import summary
 
-    state = RunState(**{k: v for k, v in _finished_run(small_config, tmp_path / "run").items() if k != "checkpoint_version"})
+    state = RunState(**{k: v for k, v in _finished_run(small_config, tmp_path / "run").items() if k not in ("checkpoint_version", "simulator_model")})
     assert "finalist" not in summary(state, "run")
     state.finalists = [{**state.best, "program": ["FORW"]}]
     assert "finalist" not in summary(state, "run")  # another program
@@ -350,3 +350,23 @@ def test_the_summary_says_when_the_best_is_a_finalist(small_config: Path, tmp_pa
     assert second.startswith(f"best fitness {state.best['evaluation']['fitness']:.1f} (generation "
                              f"{state.best['generation']}, {state.best['size']} nodes, a finalist: turned away by "
                              "the stopping rule, chosen on its validation); ")
+
+
+@pytest.mark.parametrize("stored, made", [(3, "simulator model 3"), (None, "a simulator model before 4")])
+def test_a_run_the_simulator_changed_under_is_refused_on_resume(small_config: Path, tmp_path: Path, stored, made) -> None:
+    # Resumed under other physics its remaining generations would walk other trajectories than
+    # its first: the run would equal no uninterrupted one.
+    from dogbot.sim.simulator import MODEL_VERSION
+
+    folder = tmp_path / "run"
+    state = _finished_run(small_config, folder)
+    assert state["simulator_model"] == MODEL_VERSION == 4
+    if stored is None:
+        del state["simulator_model"]  # a checkpoint from before the field
+    else:
+        state["simulator_model"] = stored
+    (folder / "checkpoint.json").write_text(json.dumps(state))
+    result = _evolve("--resume", str(folder), "--generations", "1", "-q")
+    assert (result.exit_code, result.output) == (1, (
+        f"Error: {folder / 'checkpoint.json'}: simulator_model: made with {made}, this is model 4: resumed, its "
+        "generations would walk other trajectories; resume it with the dogbot that made it\n"))
