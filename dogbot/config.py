@@ -112,7 +112,7 @@ class RobotConfig(Schema):
             for key, have, need in (("max_force", motion.max_force, force), ("max_torque", motion.max_torque, torque)):
                 if have < need:
                     raise ValueError(f"gait.{name}.{key}: {have:g} cannot bring the robot to the cycle's speed within "
-                                     f"a substep; at least {need:.3g} (or more substeps)")
+                                     f"a substep; at least {need:.3g} (fewer substeps need less)")
         return self
 
     def gait_model(self) -> GaitModel:

@@ -104,7 +104,8 @@ def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, tur
 TURN_TORQUE = 5.0e4
 """LEFT's and RIGHT's torque limit: turning in place, all four legs push round the
 body, and the twin turns almost freely beside a wall it rubs on (0.50 rad a cycle
-against 0.59 in the open); at DRIVE_TORQUE the simulator's robot jams there (0.04).
+against 0.59 in the open); at DRIVE_TORQUE the simulator's robot jams there (0.04;
+0.05 on model 3's frictionless walls, where the corner's push off the wall jammed it).
 Fitted to the twin at walls (benchmarks/bench_wall_push.py; docs/twin.md, "At a wall")."""
 
 SHIPPED_GAIT = GaitModel(

@@ -12,10 +12,10 @@ Action
     pymunk's top-down ``tank.py``: a kinematic control body moves along the
     drawn arc and drags the robot through a pivot and a gear joint of limited
     force (each behaviour's own: ``Motion.max_force``, ``max_torque``), so in
-    free space the robot follows the arc while wall contacts (frictionless,
-    unlimited) stop or deflect it: pushed into a wall at an angle it slides
-    along it or, where the torque limit is low, squares up to it, and it never
-    passes through.
+    free space the robot follows the arc while wall contacts (unlimited, with
+    the twin's friction, WALL_FRICTION) stop or deflect it: meeting a wall
+    nearly head-on it squares up to it, pushed into one obliquely it slides
+    along it, and it never passes through.
 
 Free space
     Where no wall is within reach of the whole cycle (the robot's shapes swept

@@ -100,7 +100,10 @@ def test_a_random_population_holds_no_ready_solver(name: str) -> None:
     """The generalisation issue's target: a random initial population of 100 holds a
     program that would pass validation in at most 5 % of seeds, so at most about 0.05 %
     of random programs may be such solvers. None of these 400 may reach the goal in 9 of
-    10 fresh episodes."""
+    10 fresh episodes. That catches a maze that random programs solve often (maze 2's
+    1.1 %), but it does not show the target: at maze 1's 0.10 % (a population holds a
+    solver in 9.5 % of seeds) a sample of 400 holds none two times in three;
+    benchmarks/bench_reference.py measures the share on 10,000."""
     _, solvers = random_program_rates(experiment(name), 400, episodes=10)
     assert solvers == 0
 

@@ -12,7 +12,7 @@ from dogbot import robot
 from dogbot.config import ExperimentConfig, load_config
 from dogbot.errors import ConfigError
 from dogbot.sim import simulator
-from dogbot.sim.gait import DRIVE_TORQUE, SHIPPED_GAIT, GaitModel
+from dogbot.sim.gait import DRIVE_TORQUE, SHIPPED_GAIT, TURN_TORQUE, GaitModel
 from dogbot.sim.randomize import episode_gait
 from dogbot.sim.simulator import MazeSim
 
@@ -63,20 +63,30 @@ def test_beside_a_wall_a_turn_in_place_is_not_jammed(action, sign):
 
 
 def test_the_drive_limits_are_config_values_and_too_weak_a_drive_is_one_line(tmp_path):
-    config = ExperimentConfig.model_validate({"maze": "mazes/maze1.yaml", "robot": {"gait": {"LEFT": {"max_torque": 3e4}}}})
-    left = config.robot.gait_model().motions["LEFT"]
-    assert (left.max_torque, left.max_force) == (3e4, SHIPPED_GAIT.motions["LEFT"].max_force)
+    # A behaviour given in part keeps the rest of its own defaults: LEFT's turn torque, not the walkers'.
+    config = ExperimentConfig.model_validate({"maze": str(MAZE1), "robot": {"gait": {
+        "LEFT": {"max_torque": 3e4}, "RIGHT": {"turn": -0.5}, "FORW": {"max_force": 900}}}})
+    motions = config.robot.gait_model().motions
+    assert (motions["LEFT"].max_torque, motions["LEFT"].max_force) == (3e4, SHIPPED_GAIT.motions["LEFT"].max_force)
+    assert motions["RIGHT"].max_torque == TURN_TORQUE != DRIVE_TORQUE
+    assert (motions["FORW"].max_force, motions["FORW"].max_torque) == (900, DRIVE_TORQUE)
     path = tmp_path / "weak.yaml"
     path.write_text(f"maze: {MAZE1}\nrobot: {{gait: {{FORW: {{max_force: 100}}}}}}\n")
     with pytest.raises(ConfigError) as caught:
         load_config(path)
     assert str(caught.value) == (f"{path}: robot: gait.FORW.max_force: 100 cannot bring the robot to the cycle's "
-                                 "speed within a substep; at least 274 (or more substeps)")
+                                 "speed within a substep; at least 274 (fewer substeps need less)")
 
 
 def test_an_episodes_drawn_robot_keeps_its_behaviours_drive_limits():
-    built = GaitModel({name: dataclasses.replace(m, build_turn_sd=0.03) for name, m in SHIPPED_GAIT.motions.items()})
+    # Limits of their own for every behaviour, so that a default put back in their place shows.
+    built = GaitModel({name: dataclasses.replace(m, build_step_sd=0.4, build_turn_sd=0.03, max_force=3000.0 + i,
+                                                 max_torque=60000.0 + i)
+                       for i, (name, m) in enumerate(SHIPPED_GAIT.motions.items())})
     drawn = episode_gait(built, 0.1, 0.1, seed=5)
-    for name, motion in drawn.motions.items():
-        assert (motion.max_force, motion.max_torque) == (built.motions[name].max_force, built.motions[name].max_torque)
-        assert motion.turn != built.motions[name].turn and motion.build_turn_sd == 0.0
+    for i, (name, motion) in enumerate(drawn.motions.items()):
+        assert (motion.max_force, motion.max_torque) == (3000.0 + i, 60000.0 + i)
+        mean = built.motions[name]
+        assert motion.turn != mean.turn and motion.step != mean.step
+        assert (motion.step_sd, motion.turn_sd) == (mean.step_sd, mean.turn_sd)
+        assert (motion.build_step_sd, motion.build_turn_sd) == (0.0, 0.0)  # the robot is drawn: no spread left
