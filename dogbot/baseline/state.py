@@ -16,9 +16,9 @@ import pydantic
 
 from dogbot.atomic import write_json
 from dogbot.errors import ConfigError
-from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.evolve.checkpoint import Entry, Verdict, check_simulator_model
 from dogbot.evolve.logrow import LogRow
+from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.validation import Schema, config_error_from, describe, read_json
 
 FORMAT = "dogbot-baseline"

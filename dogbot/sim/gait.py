@@ -77,27 +77,32 @@ class GaitModel:
         return m.step + m.step_sd * z_step, m.turn + m.turn_sd * z_turn
 
 
+def fastest_cycle(motion: Motion, distribution: str, step_scale: float = 1.0,
+                  turn_scale: float = 1.0) -> tuple[float, float]:
+    """The largest step (cm) and turn (rad) a cycle of ``motion`` can take: each mean
+    (scaled by the per-episode envelope, at most ``1 + randomize``) plus its build's and
+    its noise's reach."""
+    reach = NOISE_REACH[distribution]
+    step = abs(motion.step) * step_scale + reach * (motion.build_step_sd + motion.step_sd)
+    turn = abs(motion.turn) * turn_scale + reach * (motion.build_turn_sd + motion.turn_sd)
+    return step, turn
+
+
 def least_drive(motion: Motion, distribution: str, cycle_seconds: float, substeps: int,
                 step_scale: float = 1.0, turn_scale: float = 1.0) -> tuple[float, float]:
     """The smallest force and torque that bring the robot at rest to the fastest
     cycle's speed and spin within one substep. Below them the drive lags the gait in
     free space, where the simulator moves the robot along the gait's arc in closed
     form (``dogbot.sim.freemotion``) as if it did not; so the config refuses them."""
-    reach = NOISE_REACH[distribution]
-    step = abs(motion.step) * step_scale + reach * (motion.build_step_sd + motion.step_sd)
-    turn = abs(motion.turn) * turn_scale + reach * (motion.build_turn_sd + motion.turn_sd)
+    step, turn = fastest_cycle(motion, distribution, step_scale, turn_scale)
     per_second = substeps / cycle_seconds**2  # (cycle's travel / cycle_seconds) / substep's seconds
     return robot.MASS * step * per_second, robot.MOMENT * turn * per_second
 
 
 def cycle_travel(motion: Motion, distribution: str, step_scale: float = 1.0, turn_scale: float = 1.0) -> float:
     """The farthest any point of the robot can move in one cycle of ``motion`` (cm):
-    the step plus the turn's arc at the robot's reach, each at its mean (scaled by
-    the per-episode envelope, at most ``1 + randomize``) plus its build's and its
-    noise's reach."""
-    reach = NOISE_REACH[distribution]
-    step = abs(motion.step) * step_scale + reach * (motion.build_step_sd + motion.step_sd)
-    turn = abs(motion.turn) * turn_scale + reach * (motion.build_turn_sd + motion.turn_sd)
+    the step plus the turn's arc at the robot's reach, for the fastest cycle (``fastest_cycle``)."""
+    step, turn = fastest_cycle(motion, distribution, step_scale, turn_scale)
     return step + robot.REACH * turn
 
 

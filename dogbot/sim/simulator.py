@@ -90,6 +90,7 @@ at an angle: rubbing along the wall, the front corner is held back."""
 NOISE_BLOCK = 128  # unit-noise values drawn at a time (two per cycle)
 
 _CLEAR = (False,) * len(SENSORS)
+_STANDING = (DRIVE_FORCE, DRIVE_TORQUE)  # the drive's limits of a new robot and of STOP
 _set_shape_body = pymunk.Shape.body.fset
 _set_max_bias = pymunk.Constraint.max_bias.fset
 _set_max_force = pymunk.Constraint.max_force.fset
@@ -182,11 +183,11 @@ class MazeSim(MazeReferee):
         # (max_bias 0), so the robot never snaps back to where the gait "wanted" it.
         pivot = pymunk.PivotJoint(control, body, (0, 0), (0, 0))
         gear = pymunk.GearJoint(control, body, 0.0, 1.0)
-        for joint, force in ((pivot, DRIVE_FORCE), (gear, DRIVE_TORQUE)):
+        for joint, force in zip((pivot, gear), _STANDING):
             _set_max_bias(joint, 0.0)
             _set_max_force(joint, force)
         self._joints = (pivot, gear)
-        self._limits = (DRIVE_FORCE, DRIVE_TORQUE)
+        self._limits = _STANDING
         # One add: pymunk adds the bodies first, then the shapes and joints in this order.
         space.add(body, hull, control, pivot, gear, *sensors)
         self.control = control
@@ -239,7 +240,7 @@ class MazeSim(MazeReferee):
 
     def step(self, action: str) -> Observation:
         if action == IDLE:
-            length, turn, limits = 0.0, 0.0, (DRIVE_FORCE, DRIVE_TORQUE)
+            length, turn, limits = 0.0, 0.0, _STANDING
         else:
             # GaitModel.motion, inlined: this runs once per step of every episode.
             z_step, z_turn = self._draw_noise()
