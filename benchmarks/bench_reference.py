@@ -1,14 +1,14 @@
 """The shipped mazes against their reference programs, at full size.
 
-For each maze, under its shipped config (configs/<maze>.yaml: the U-turn maze 1
-runs 150 steps): the hand-written reference program (dogbot.evolve.reference) on
+For each maze, under its shipped config (configs/<maze>.yaml: maze 1 runs 150
+steps): the hand-written reference program (dogbot.evolve.reference) on
 100 fresh validation seeds (target: at least 95 % reach the goal), and 10000
 random programs, one noisy episode each (target: at most 2 %), and the share of
 them that reach the goal in at least 90 % of 30 fresh episodes, the solvers a
 random initial population would already hold. From that share, the chance that
 a random population of 100 holds one (the generalisation issue's target: at most
 5 %, so a share of at most about 0.05 %). Also maze 2's program (left on every
-contact) in each maze: the U-turns to the right of the two -uturn mazes defeat it.
+contact) in each maze: the U-turns to the right of maze 1 and the U-turn maze 2 defeat it.
 With --fans DIR it draws each reference program's fan (docs/reference-programs.md
 shows them).
 

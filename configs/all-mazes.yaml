@@ -9,6 +9,9 @@ maze:
   - ../mazes/maze1.yaml
   - ../mazes/maze2.yaml
   - ../mazes/maze3.yaml
+# 150 steps in every maze, as maze 1's config gives it (its path is 378 cm).
+episode:
+  max_steps: 150
 fitness:
   distance_metric: geodesic
 evolution:

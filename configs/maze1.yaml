@@ -1,4 +1,7 @@
-# Maze 1 (paper section 5): one path; the robot has to turn both ways.
+# Maze 1 (paper section 5): one path; the robot has to turn both ways, round
+# a U-turn to the right where a program that turns left on contact walks back.
+# Random programs rarely solve it: with simulator model 4 a random population
+# of 100 holds a solver with a chance of about 3 % (docs/reference-programs.md).
 # Settings for robust programs: three noisy episodes per program, and ten for
 # every program that reached the goal in one of them, raced (extra trials stop
 # once a program cannot enter the kept parents); parents ranked on success
@@ -9,6 +12,11 @@
 name: maze1
 seed: 1
 maze: ../mazes/maze1.yaml
+# 150 steps, not the paper's 100: its path is the longest of the shipped mazes
+# (378 cm), and the feeler follower takes a median of 84 steps, so at 100 it
+# ran out of time in 13 % of 100 episodes (3 % at 150).
+episode:
+  max_steps: 150
 evolution:
   generations: 30
   trials: 3

@@ -471,7 +471,7 @@ def load_config(path: str | Path, overrides: dict[str, Any] | None = None,
 
 def _from_working_directory(overrides: dict[str, Any]) -> dict[str, Any]:
     """``overrides`` with their file paths made absolute from the working directory, where the
-    user typed them: ``maze`` (a path, or the name of a shipped maze such as ``maze1-uturn``; a
+    user typed them: ``maze`` (a path, or the name of a shipped maze such as ``maze2-uturn``; a
     family given as a mapping is no path) and ``init.seed_from``."""
     def here(value: Any, key: str, shipped: bool) -> Any:
         if isinstance(value, list):

@@ -1,22 +1,24 @@
 name: maze1
 description: >-
-  One path, and the robot has to turn both ways: up the start corridor, right
-  over the end of its wall into a 60 cm corridor, left up the middle corridor,
-  right again along the top, to the goal. A right-wall follower gets there:
-  the robot drifts right, so it hugs the wall on its right, turns right when a
-  wall meets its left feeler and left when one meets its right feeler or
-  front bar. The short diagonal in the first concave corner keeps the robot
-  from wedging itself there. Shortest path for the robot's centre: about
-  340 cm (geodesic distance field, 2 cm grid, start to goal centre).
-bounds: [300, 240]
+  One path, and the robot has to turn both ways. It starts in the bottom
+  corridor facing its ceiling, turns left along it and walks to the
+  ceiling's free end, where the way on is a U-turn to the right round that
+  end. The far wall is only 70 cm beyond it, too close for the right drift
+  to bring the robot round in free space, so the robot meets it, and a
+  program that turns left there walks back along the bottom. A right-wall
+  follower on the feelers gets round (left when the right feeler touches,
+  right when the left one does), walks right along the middle corridor,
+  turns left up its right-hand end and left again along the top corridor to
+  the goal. The short diagonal in the middle corridor's top-left corner
+  keeps the robot from wedging itself there. Shortest path for the robot's
+  centre: about 378 cm (geodesic distance field, 2 cm grid, start to goal
+  centre). This layout was the U-turn maze 1 until it replaced the first
+  one, which random programs solved too often (docs/reference-programs.md).
+bounds: [200, 220]
 wall_thickness: 2
 walls:
-  - [60, 0, 60, 100]        # right wall of the start corridor
-  - [60, 100, 240, 100]     # floor of the first crossing corridor
-  - [0, 160, 180, 160]      # its ceiling
-  - [240, 100, 240, 180]    # right wall of the middle corridor
-  - [180, 160, 180, 240]    # its left wall
-  - [240, 180, 300, 180]    # floor of the last corridor
-  - [231, 101, 239, 109]    # diagonal in the first concave corner
-start: {x: 30, y: 30, heading: 90}
-goal: {x: 272, y: 210, radius: 25}
+  - [70, 60, 200, 60]       # ceiling of the bottom corridor, free at its left end
+  - [0, 160, 135, 160]      # ceiling of the middle corridor, free at its right end
+  - [1, 144, 16, 159]       # diagonal in the middle corridor's top-left corner
+start: {x: 160, y: 30, heading: 160}
+goal: {x: 40, y: 190, radius: 25}

@@ -181,9 +181,9 @@ def test_a_maze_set_on_the_command_line_is_a_path_from_the_working_directory(tmp
     from dogbot.maze.loader import load_maze
     assert stored["maze_sha256"] == load_maze(tmp_path / "mine.yaml").sha256
     # A shipped maze by name, as a config is given.
-    assert invoke("evolve", "maze1", "--set", "maze=[mine.yaml, maze1-uturn]", "--out", "r2", "-q", *QUICK).exit_code == 0
+    assert invoke("evolve", "maze1", "--set", "maze=[mine.yaml, maze2-uturn]", "--out", "r2", "-q", *QUICK).exit_code == 0
     stored = yaml.safe_load((tmp_path / "r2" / "config.yaml").read_text())
-    assert stored["maze_sha256"][1] == load_maze(REPO / "mazes" / "maze1-uturn.yaml").sha256
+    assert stored["maze_sha256"][1] == load_maze(REPO / "mazes" / "maze2-uturn.yaml").sha256
     result = invoke("evolve", "maze1", "--set", "maze=[mine.yaml, gone.yaml]", "--out", "r3", *QUICK)
     assert (result.exit_code, result.output.partition(" (shipped:")[0]) == (
         1, "Error: --set: maze[1]: gone.yaml: no such maze file, and no shipped maze of that name")

@@ -1,5 +1,5 @@
 # Maze 1 of the paper (section 5) with the paper's settings, for reproduction:
-# one path; the robot has to turn both ways.
+# one path; the robot has to turn both ways (round a U-turn).
 # Every key left out takes the paper's value: 100 initial programs of at most
 # four levels, keep the best 100, breed 500 (reproduction 10 %, crossover 60 %,
 # mutation 20 %, permutation 10 %), 100-step episodes, the paper's fitness and
@@ -8,6 +8,11 @@
 name: paper-maze1
 seed: 1
 maze: ../../mazes/maze1.yaml
+# One departure from the paper: 150 steps, not 100. This maze 1 is longer
+# than the paper's (378 cm), and the feeler follower, its reference program,
+# runs out of time at 100 steps in 13 % of episodes (3 % at 150).
+episode:
+  max_steps: 150
 evolution:
   generations: 30
 # The MuJoCo twin this config's gait was measured on (dogbot.sim.gait,

@@ -7,7 +7,7 @@ radius), so when nothing touches, walking forward hugs the wall on the right;
 the programs turn only on contact, and one LEFT or RIGHT turns about 0.59 rad
 (the twin's gait, dogbot.sim.gait):
 
-- ``feeler_follower`` (mazes 1 and 3): a right-wall follower on the feelers. A
+- ``feeler_follower`` (mazes 1 and 3, and the U-turn maze 2): a right-wall follower on the feelers. A
   wall on the right feeler turns it left; a wall on the left feeler (it has
   swung across the corridor, or squared up to a wall ahead) turns it right,
   back towards the right wall; otherwise it walks on.
@@ -19,9 +19,9 @@ the programs turn only on contact, and one LEFT or RIGHT turns about 0.59 rad
   bar, and the wall follower walks on into the wall (docs/twin.md, "At a wall").
   Maze families still name it in their ``solvable`` filter.
 
-The ``-uturn`` mazes (``mazes/maze1-uturn.yaml``, ``maze2-uturn.yaml``) take the
-feeler follower too: each has a U-turn to the right round a wall's free end with
-the far wall too close for the drift, where left on contact walks back.
+Maze 1 and the U-turn maze 2 (``mazes/maze2-uturn.yaml``) each have a U-turn to
+the right round a wall's free end with the far wall too close for the drift,
+where left on contact walks back.
 
 They ship as program files (``programs/*.json``, written by
 ``write_reference_programs``), so ``dogbot replay maze1-wall-follower`` and
@@ -56,10 +56,10 @@ FEELER_FOLLOWER: Final = ["IF_NOT", "SR", "IF_NOT", "SL", "FORW", "RIGHT", "LEFT
 LEFT_ON_CONTACT: Final = ["IF_OR", "SL", "SR", "LEFT", "IF_NOT", "TS1", "FORW", "LEFT"]
 
 REFERENCE_PROGRAMS: Final = {"maze1": FEELER_FOLLOWER, "maze2": LEFT_ON_CONTACT, "maze3": FEELER_FOLLOWER,
-                              "maze1-uturn": FEELER_FOLLOWER, "maze2-uturn": FEELER_FOLLOWER}
-"""Maze name -> the token list of its reference program (strict typing). The two
-``-uturn`` mazes are mazes 1 and 2 redesigned round a U-turn to the right, where
-left on contact walks back: random programs rarely solve them."""
+                              "maze2-uturn": FEELER_FOLLOWER}
+"""Maze name -> the token list of its reference program (strict typing). The
+``-uturn`` maze is maze 2 redesigned round a U-turn to the right, where left on
+contact walks back."""
 
 SHIPPED_PROGRAMS: Final = {
     "maze1-feeler-follower": ("maze1", FEELER_FOLLOWER),

@@ -105,7 +105,7 @@ def test_ctrl_c_while_a_round_is_screened_does_not_count_the_round_twice(monkeyp
     run plays the round again, and must end as the run that was never stopped."""
     from dogbot.evolve.robustness import StoppingRule
 
-    whole = run("random", tmp_path / "whole", seed=8)  # seed 8: a table reaches the goal
+    whole = run("random", tmp_path / "whole", seed=3, config="maze2")  # seed 3: a table reaches the goal
     real, calls = StoppingRule.screen, []
 
     def interrupted_once(self, state, key, generation):
@@ -115,7 +115,7 @@ def test_ctrl_c_while_a_round_is_screened_does_not_count_the_round_twice(monkeyp
         return real(self, state, key, generation)
 
     monkeypatch.setattr(StoppingRule, "screen", interrupted_once)
-    handle = prepare("random", "maze1", episodes=BUDGETS["random"], seed=8, out=tmp_path / "cut", overrides=CUT)
+    handle = prepare("random", "maze2", episodes=BUDGETS["random"], seed=3, out=tmp_path / "cut", overrides=CUT)
     with pytest.raises(KeyboardInterrupt):
         advance(handle)
     assert calls, "no candidate was screened: the test needs a seed whose tables reach the goal"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import random
 import re
 from pathlib import Path
@@ -176,7 +177,9 @@ def test_a_best_json_copied_alone_still_builds_when_its_limit_needs_no_maze(best
     shutil.copy(best_json, lone / "best.json")  # no maze.yaml beside it
     built = CliRunner().invoke(main, ["flash-brain", str(lone), "--build-only", "--out", str(tmp_path)])
     assert built.exit_code == 0, built.output
-    assert "step limit 100 (episode.max_steps)" in built.output
+    limit = json.loads(best_json.read_text())["config"]["episode"]["max_steps"]
+    assert limit == 150  # maze 1's config
+    assert f"step limit {limit} (episode.max_steps)" in built.output
 
 
 def test_brain_sim_takes_a_large_steps_when_the_maze_brings_the_limit_under_the_counter(best_json: Path,

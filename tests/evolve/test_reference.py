@@ -30,13 +30,13 @@ TRIALS = 20
 
 
 def experiment(name: str) -> Experiment:
-    """The maze under its shipped config (the U-turn maze 1's has 150 steps)."""
+    """The maze under its shipped config (maze 1's has 150 steps)."""
     return Experiment.from_config(load_config(CONFIGS / f"{name}.yaml"))
 
 
-# With walls that rub (simulator model 4) the references reach the goal in 98 %, 95 % and 98 % of
-# the benchmark's 100 seeds in mazes 1-3 (maze 3's start turned from 110 to 125 deg) and in 97 %
-# in the U-turn maze 1 (150 steps), but the feeler follower only in 72 % in the U-turn maze 2
+# With walls that rub (simulator model 4) the references reach the goal in 97 %, 95 % and 98 % of
+# the benchmark's 100 seeds in mazes 1-3 (maze 1 at 150 steps, maze 3's start turned from 110 to
+# 125 deg), but the feeler follower only in 72 % in the U-turn maze 2
 # (docs/reference-programs.md). Redesigning it is part of the generalisation issue ("Search
 # that matters"); strict, so the mark goes once it holds.
 BELOW_95 = pytest.mark.xfail(strict=True, reason="reference below 95 % in the U-turn maze 2 (model 4)")
@@ -67,23 +67,15 @@ def test_reference_program_solves_its_maze_in_most_episodes(name: str) -> None:
     assert successes >= FLOOR.get(name, 15), f"{name}: {successes}/{TRIALS}"
 
 
-def test_maze1_punishes_turning_left_at_its_right_hand_corners() -> None:
-    """Where maze 1 turns right, the left feeler meets the next ceiling: turning left on
-    every contact (maze 2's program) walks back (10 of the benchmark's 100 episodes reach
-    the goal; docs/reference-programs.md)."""
-    result = validate([experiment("maze1")], program_key(LEFT_ON_CONTACT), TRIALS)
-    assert result.successes <= 3
-
-
 @pytest.mark.parametrize("name", sorted(REFERENCE_PROGRAMS))
 def test_random_programs_rarely_reach_the_goal(name: str) -> None:
     assert random_program_rate(experiment(name), 150) <= 0.04
 
 
-@pytest.mark.parametrize("name", ["maze1-uturn", "maze2-uturn"])
+@pytest.mark.parametrize("name", ["maze1", "maze2-uturn"])
 def test_turning_left_on_every_contact_walks_back_at_the_u_turn(name: str) -> None:
-    """The -uturn mazes turn right round a wall's free end with the far wall close: a
-    program that turns left on every contact turns back there."""
+    """Maze 1 and the U-turn maze 2 turn right round a wall's free end with the far wall
+    close: a program that turns left on every contact (maze 2's program) turns back there."""
     result = validate([experiment(name)], program_key(LEFT_ON_CONTACT), TRIALS)
     assert result.successes <= 2
 
@@ -101,7 +93,7 @@ def test_a_random_population_holds_no_ready_solver(name: str) -> None:
     program that would pass validation in at most 5 % of seeds, so at most about 0.05 %
     of random programs may be such solvers. None of these 400 may reach the goal in 9 of
     10 fresh episodes. That catches a maze that random programs solve often (maze 2's
-    1.1 %), but it does not show the target: at maze 1's 0.10 % (a population holds a
+    1.1 %), but it does not show the target: at the first maze 1's 0.10 % (a population held a
     solver in 9.5 % of seeds) a sample of 400 holds none two times in three;
     benchmarks/bench_reference.py measures the share on 10,000."""
     _, solvers = random_program_rates(experiment(name), 400, episodes=10)

@@ -235,7 +235,7 @@ def test_episode_bounds_hold_the_paper_fitness(tmp_path):
     experiment = Experiment.from_config(load_config(write_config(tmp_path)))
     low, high = episode_bounds(experiment)
     assert high == pytest.approx(20000 + 200000 + 50000)
-    start = 302.0  # maze 1: the goal 302 cm from the start
+    start = 200.0  # maze 1: the goal 200 cm from the start in a straight line
     assert low == pytest.approx(20000 - 1000 * start - 50000 - 100000 - 100 * 1000, abs=1000)
 
 
@@ -319,7 +319,7 @@ def test_each_episode_is_one_robot_drawn_from_the_build_spread(tmp_path):
     over many seeds the robots' FORW turns spread by build_turn_sd around the gait's mean,
     a robot keeps its means for the whole episode, and the cycle noise is left as it was."""
     robot = {"gait": {"FORW": {"step": 10.0, "turn": -0.12, "step_sd": 0.0, "turn_sd": 0.0, "build_turn_sd": 0.04}}}
-    config = load_config(write_config(tmp_path, robot=robot))
+    config = load_config(write_config(tmp_path, robot=robot, maze=MAZES[1]))  # maze 2: it starts in the open
     base = config.robot.gait_model()
     turns = np.array([episode_gait(base, 0.0, 0.0, seed).motions["FORW"].turn for seed in range(4000)])
     assert turns.mean() == pytest.approx(-0.12, abs=0.003)

@@ -72,7 +72,7 @@ def test_maze_show_takes_a_shipped_mazes_name(tmp_path: Path, monkeypatch) -> No
     assert result.output == "wrote maze1.png\n" and (tmp_path / "maze1.png").read_bytes().startswith(PNG)
     result = CliRunner().invoke(main, ["maze", "show", "maze9"])
     assert result.exit_code == 1
-    assert result.output == "Error: maze9: no such maze file, and no shipped maze of that name (shipped: maze1, maze1-uturn, maze2, maze2-uturn, maze3)\n"
+    assert result.output == "Error: maze9: no such maze file, and no shipped maze of that name (shipped: maze1, maze2, maze2-uturn, maze3)\n"
 
 
 def test_maze_show_refuses_the_picture_before_reading_the_maze(make_maze: MakeMaze, tmp_path: Path) -> None:

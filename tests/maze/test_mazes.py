@@ -18,7 +18,7 @@ from dogbot.maze.model import Maze
 from dogbot.maze.shapes import segment_distance
 
 MAZES = Path(__file__).resolve().parents[2] / "mazes"
-NAMES = ["maze1", "maze2", "maze3", "maze1-uturn", "maze2-uturn"]
+NAMES = ["maze1", "maze2", "maze3", "maze2-uturn"]
 BUDGET_CM = 700  # 100 steps of 12 cm, less what the right drift and the turns cost
 
 
@@ -137,16 +137,6 @@ def test_the_local_minimum_check_can_tell() -> None:
     assert (flood(allowed, start) & goal).any()
 
 
-def test_maze1_is_one_path_with_turns_both_ways() -> None:
-    """The straight line from start to goal crosses walls, and the corridors form one path:
-    closing the middle corridor leaves no way at all."""
-    maze = load_maze(MAZES / "maze1.yaml")
-    s, g = maze.start, maze.goal
-    assert crosses_a_wall(maze, s.x, s.y, g.x, g.y)
-    middle = (180.0, 170.0, 240.0, 170.0)
-    assert not reachable(closed(maze, middle))
-
-
 def test_maze2_uturn_has_two_paths_and_the_drifts_one_ends_round_the_fin() -> None:
     """The U-turn maze 2: two ways round the barrier into the goal's pocket. The one
     through the right-hand aperture (the drift's) is the shorter, and it leads under the
@@ -164,10 +154,10 @@ def test_maze2_uturn_has_two_paths_and_the_drifts_one_ends_round_the_fin() -> No
     assert shortest(closed(maze, under_the_fin)) == pytest.approx(through_the_left_gap, abs=2)
 
 
-def test_maze1_uturn_is_one_path_through_its_u_turn() -> None:
-    """The U-turn maze 1: one path; closing the U-turn round the bottom corridor's
-    ceiling, or the middle corridor's right-hand end, leaves no way at all."""
-    maze = load_maze(MAZES / "maze1-uturn.yaml")
+def test_maze1_is_one_path_through_its_u_turn() -> None:
+    """Maze 1: one path; closing the U-turn round the bottom corridor's ceiling, or
+    the middle corridor's right-hand end, leaves no way at all."""
+    maze = load_maze(MAZES / "maze1.yaml")
     assert crosses_a_wall(maze, maze.start.x, maze.start.y, maze.goal.x, maze.goal.y)
     bottom, middle = maze.walls[0], maze.walls[1]
     u_turn = (0.0, bottom[1], min(bottom[0], bottom[2]), bottom[1])

@@ -83,7 +83,7 @@ def test_halt_leaves_every_leg_at_stop(facing_wall: MazeTwin) -> None:
 
 def test_the_referee_sees_the_goal_reached() -> None:
     goal = MAZE1.goal
-    twin = MazeTwin(started_at(goal.x - goal.radius - 5, goal.y, 0.0), TwinSettings())
+    twin = MazeTwin(started_at(goal.x + goal.radius + 5, goal.y, math.pi), TwinSettings())  # facing it
     twin.reset(0)
     assert twin.distance_to_goal() == pytest.approx(goal.radius + 5, abs=0.5)
     assert not twin.goal_reached() and not twin.obstacle_to_goal()
