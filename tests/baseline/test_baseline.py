@@ -54,7 +54,7 @@ def test_a_seed_gives_the_same_run(method, tmp_path):
 
 @pytest.mark.parametrize(("method", "config"), [("random", "maze1"), ("qlearning", "maze1"), ("qlearning", "all-mazes")])
 def test_a_stopped_run_resumes_exactly(method, config, tmp_path):
-    # seed 4: runs of more than one round with the shipped gait (seed 3's Q-learning solves maze 1 in its first)
+    # seed 4: runs of more than one round (asserted below: unfinished after its first)
     whole = run(method, tmp_path / "whole", seed=4, config=config)
 
     def stop_after_the_first_round(state, row):

@@ -33,7 +33,7 @@ def configs(tmp_path_factory) -> list[str]:
     """Two config files, named maze1 and open."""
     directory = tmp_path_factory.mktemp("configs")
     (directory / "open-maze.yaml").write_text(OPEN_MAZE)
-    # 20 steps of 12 cm cannot cover maze 1's 335 cm: never solved, however lucky.
+    # 20 steps of 10 cm cannot cover maze 1's 378 cm: never solved, however lucky.
     (directory / "maze1.yaml").write_text(f"maze: {REPO / 'mazes' / 'maze1.yaml'}\nepisode: {{max_steps: 20}}\n")
     (directory / "open.yaml").write_text("maze: open-maze.yaml\n")
     return [str(directory / "maze1.yaml"), str(directory / "open.yaml")]

@@ -51,9 +51,9 @@ def touched(sensors: tuple[bool, ...]) -> set[str]:
 
 @pytest.fixture(scope="module")
 def facing_wall() -> MazeTwin:
-    """Up the start corridor, the front bar's footprint edge 3 cm short of its ceiling's face (y = 159):
-    the feelers reach into it."""
-    return MazeTwin(started_at(30, 159 - 3 - robot.HALF_L, math.pi / 2), TwinSettings())
+    """In the middle corridor facing its ceiling, the front bar's footprint edge 3 cm short of the
+    ceiling's face (y = 159), clear of the corner's diagonal: the feelers reach into it."""
+    return MazeTwin(started_at(70, 159 - 3 - robot.HALF_L, math.pi / 2), TwinSettings())
 
 
 def test_feelers_then_front_bar_fire_on_the_wall_and_the_wall_holds(facing_wall: MazeTwin) -> None:
@@ -95,7 +95,7 @@ def test_the_referee_sees_the_goal_reached() -> None:
 def test_the_referee_sees_the_wall_between_at_the_start() -> None:
     twin = MazeTwin(MAZE1, TwinSettings())
     twin.reset(0)
-    assert twin.obstacle_to_goal()  # the start corridor's wall stands between
+    assert twin.obstacle_to_goal()  # the bottom corridor's ceiling stands between
 
 
 def test_a_seed_gives_the_same_episode_whatever_ran_before() -> None:
