@@ -86,11 +86,6 @@ def validate_command(
         record_file = held_out.check_recordable(loaded.file, loaded.entry is not None)
     if in_family:  # --maze: those mazes instead
         config = family_config(loaded.config, family)
-        config = with_overrides(config, overrides, "--set") if overrides else config
-        body_kind = body_kind or config.evolution.validation.body
-        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes,
-                                           source=str(family) if family is not None else config_source,
-                                           key_prefix="" if family is not None else key_prefix)
     else:
         if test_mazes is not None:
             raise UsageError("counts a maze family's test mazes: give --family CONFIG", source="--mazes")
@@ -98,9 +93,13 @@ def validate_command(
             raise UsageError("skips a maze family's test mazes: give --family CONFIG", source="--skip-mazes")
         # --set maze=... replaces the maze as --maze does: the record's own maze file is not needed.
         config = loaded.config if "maze" in overrides and not mazes else loaded.maze_config(mazes)
-        config = with_overrides(config, overrides, "--set") if overrides else config
-        body_kind = body_kind or config.evolution.validation.body
-        # Every maze, each on its own.
+    config = with_overrides(config, overrides, "--set") if overrides else config
+    body_kind = body_kind or config.evolution.validation.body
+    if in_family:
+        experiments = held_out_experiments(config, test_mazes or config.evolution.validation.mazes, body_kind, skip_mazes,
+                                           source=str(family) if family is not None else config_source,
+                                           key_prefix="" if family is not None else key_prefix)
+    else:  # every maze, each on its own
         experiments = Experiment.from_config(config, config_source, key_prefix, body_kind).per_maze()
     settings_ = config.evolution.validation
     n = trials or settings_.trials
