@@ -6,10 +6,10 @@
 # reaches the goal in all 10 fresh episodes in at least 95 % of them (38 of
 # 40; dogbot validate BEST --family).
 #
-# Why these settings: the programs that generalise are right-wall followers
-# (left on the right feeler, right on the left feeler, else forward), about
-# 0.1 % of random programs, and "forward, left on a contact" is nearly as
-# good in 6 episodes. A population of 400 holds a follower in about a third
+# Why these settings (chosen with the sprawled twin's gait): the programs that
+# generalise are right-wall followers (left on the right feeler, right on the
+# left feeler, else forward), about 0.1 % of random programs, and "forward,
+# left on a contact" is nearly as good in 6 episodes. A population of 400 holds a follower in about a third
 # of seeds and breeds more. Lexicase parents (each the survivor of the 6
 # episodes in a random order) keep the programs that fail in neither maze,
 # where truncation kept lucky ones. Memory ranks a behaviour on all its
@@ -26,14 +26,17 @@
 # training best, its hall of fame and the 3 candidates the stopping rule
 # turned away after the most gate episodes (finalists: 3).
 #
-# Measured with this gait (README.md, "Results", "Generalisation: mazes never
-# seen"; dogbot sweep generalist --seeds 0-19): 4 of 20 runs are solved, and
-# the best passes (9 of 10 episodes) in at least 90 of the 100 unseen test
-# mazes 41-140 in 16 of 20 seeds (median 96, range 78-100); the hand-written
-# wall follower passes in 81. This pick was chosen after seeing seeds 0-12;
-# seeds 13-19 give 6 of 7. Random search with these settings
-# (--set selection.method=random) solves none of 20, and its best passes in
-# at least 90 in 4 of 20 seeds (median 81).
+# Measured with walls that rub (simulator model 4; README.md, "Results", "With
+# walls that rub: the generalist"; dogbot sweep generalist --seeds 0-19): 19 of
+# 20 runs are solved (median generation 3), and the best passes (9 of 10
+# episodes) in at least 90 of the 100 unseen test mazes 41-140 in 19 of 20
+# seeds (median 95, range 88-98); the feeler follower passes in 95 and the
+# wall follower in 24. Random search with these settings (--set
+# selection.method=random) solves 10 of 20, and its best passes in at least 90
+# in 13 of 20 seeds: the five-node feeler follower generalises, and random
+# search draws it. With the sprawled twin's gait, where these settings were
+# chosen (after seeing seeds 0-12), GP solved 4 of 20 and passed in 16 of 20
+# seeds, random search 0 and 4.
 #
 # Step limit: 200 steps per metre of the maze's shortest path, at most 800.
 # The right-wall follower walks the dead ends the shortest path skips: its
