@@ -58,7 +58,7 @@ def is_baseline(data: Any) -> bool:
     return isinstance(data, dict) and data.get("format") == FORMAT
 
 
-def load(path: Path) -> BaselineState:
+def load(path: Path, to_resume: bool = True) -> BaselineState:
     data = read_json(path, missing="no checkpoint here: not a run folder, or the run never started")
     if not is_baseline(data):
         if isinstance(data, dict) and "checkpoint_version" in data:
@@ -67,7 +67,7 @@ def load(path: Path) -> BaselineState:
     if data.get("version") != VERSION:
         raise ConfigError(f"unsupported version {data.get('version')!r}, expected {VERSION}", source=path, key="version")
     data = {k: v for k, v in data.items() if k not in ("format", "version")}
-    check_simulator_model(data, path)
+    check_simulator_model(data, path, to_resume)
     try:
         _Schema.model_validate(data)
     except pydantic.ValidationError as error:

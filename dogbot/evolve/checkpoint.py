@@ -60,18 +60,19 @@ def save(path: Path, state: RunState) -> None:
     write_json(path, {"checkpoint_version": CHECKPOINT_VERSION, "simulator_model": MODEL_VERSION, **asdict(state)})
 
 
-def check_simulator_model(data: dict[str, Any], path: Path) -> None:
+def check_simulator_model(data: dict[str, Any], path: Path, to_resume: bool = True) -> None:
     """Refuse to go on with a run the simulator has changed under: its remaining generations would
     walk other trajectories than its first, so the resumed run would equal no uninterrupted one.
-    Checkpoints from before the field (simulator model 3 or earlier) have none."""
+    Checkpoints from before the field (simulator model 3 or earlier) have none. Read only for
+    its figures (``to_resume`` false: a report), any model's run is taken as it is."""
     found = data.pop("simulator_model", None)
-    if found != MODEL_VERSION:
+    if to_resume and found != MODEL_VERSION:
         made = f"simulator model {found}" if found is not None else "a simulator model before 4"
         raise ConfigError(f"made with {made}, this is model {MODEL_VERSION}: resumed, its generations would walk "
                           "other trajectories; resume it with the dogbot that made it", source=path, key="simulator_model")
 
 
-def load(path: Path) -> RunState:
+def load(path: Path, to_resume: bool = True) -> RunState:
     data = read_json(path, missing="no checkpoint here: not a run folder, or the run never started")
     if not isinstance(data, dict):
         raise ConfigError(f"expected a JSON object (a dogbot checkpoint), got {describe(data)}", source=path)
@@ -79,7 +80,7 @@ def load(path: Path) -> RunState:
         found = data.get("checkpoint_version")
         raise ConfigError(f"unsupported version {found!r}, expected {CHECKPOINT_VERSION}", source=path, key="checkpoint_version")
     data.pop("checkpoint_version")
-    check_simulator_model(data, path)
+    check_simulator_model(data, path, to_resume)
     try:
         _CheckpointSchema.model_validate(data)
     except pydantic.ValidationError as error:

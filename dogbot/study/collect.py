@@ -94,7 +94,9 @@ def find_run_folders(directories: Sequence[str | Path]) -> list[Path]:
 def read_run(folder: Path) -> RunRecord:
     if baseline_state.is_baseline(read_json(folder / "checkpoint.json")):
         return _read_baseline(folder)
-    state = checkpoint.load(folder / "checkpoint.json")
+    # A report reads a finished run's figures under any simulator model (a run folder keeps the
+    # model it was made with); only going on with a run needs today's.
+    state = checkpoint.load(folder / "checkpoint.json", to_resume=False)
     config = RunFolder(folder).stored_config()
     # Solved means its best candidate passed validation: a run from before validation
     # stopped on a program that merely reached the goal, and does not count.
@@ -105,7 +107,7 @@ def read_run(folder: Path) -> RunRecord:
 
 
 def _read_baseline(folder: Path) -> RunRecord:
-    state = baseline_state.load(folder / "checkpoint.json")
+    state = baseline_state.load(folder / "checkpoint.json", to_resume=False)
     config = RunFolder(folder).stored_config()
     solved = state.solved["generation"] if state.finished == "solved" and state.solved else None
     validation = state.best.get("validation") if state.best else None

@@ -305,3 +305,7 @@ def test_a_baseline_run_the_simulator_changed_under_is_refused_on_resume(tmp_pat
     assert (result.exit_code, result.output) == (1, (
         f"Error: {checkpoint}: simulator_model: made with simulator model 3, this is model 4: resumed, its "
         "generations would walk other trajectories; resume it with the dogbot that made it\n"))
+    # Reporting it only reads its figures: any model's run is reported.
+    reported = CliRunner().invoke(main, ["report", str(folder), "--out", str(tmp_path / "report.md")])
+    assert reported.exit_code == 0, reported.output
+    assert "unreadable" not in (tmp_path / "report.md").read_text()

@@ -6,6 +6,7 @@ import csv
 import dataclasses
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -370,3 +371,8 @@ def test_a_run_the_simulator_changed_under_is_refused_on_resume(small_config: Pa
     assert (result.exit_code, result.output) == (1, (
         f"Error: {folder / 'checkpoint.json'}: simulator_model: made with {made}, this is model 4: resumed, its "
         "generations would walk other trajectories; resume it with the dogbot that made it\n"))
+    # Reporting it only reads its figures: any model's run is reported.
+    reported = CliRunner().invoke(main, ["report", str(folder), "--out", str(tmp_path / "report.md")])
+    assert reported.exit_code == 0, reported.output
+    assert "unreadable" not in (tmp_path / "report.md").read_text()
+    assert re.search(r"^\| \S+ \| 1 \| ", (tmp_path / "report.md").read_text(), re.M)  # one run counted
