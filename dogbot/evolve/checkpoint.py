@@ -63,11 +63,12 @@ def save(path: Path, state: RunState) -> None:
 def check_simulator_model(data: dict[str, Any], path: Path, to_resume: bool = True) -> None:
     """Refuse to go on with a run the simulator has changed under: its remaining generations would
     walk other trajectories than its first, so the resumed run would equal no uninterrupted one.
-    Checkpoints from before the field (simulator model 3 or earlier) have none. Read only for
+    Checkpoints from before the field (8aca514: model 3 or earlier, or the first model-4 runs) have
+    none, and are refused too: which model made them is not known. Read only for
     its figures (``to_resume`` false: a report), any model's run is taken as it is."""
     found = data.pop("simulator_model", None)
     if to_resume and found != MODEL_VERSION:
-        made = f"simulator model {found}" if found is not None else "a simulator model before 4"
+        made = f"simulator model {found}" if found is not None else "an unrecorded simulator model"
         raise ConfigError(f"made with {made}, this is model {MODEL_VERSION}: resumed, its generations would walk "
                           "other trajectories; resume it with the dogbot that made it", source=path, key="simulator_model")
 

@@ -31,6 +31,7 @@ class RunRecord:
     method: str = "gp"  # or a baseline's: random, qlearning, ppo (its rounds are the "generations")
     budget: int | None = None  # a baseline's episode budget
     held_out: dict[str, Any] | None = None  # best.json's held-out block (dogbot validate --record), if any
+    simulator_model: int | None = None  # the model the run was made with; None: not recorded (before 8aca514)
 
     @property
     def name(self) -> str:
@@ -92,8 +93,10 @@ def find_run_folders(directories: Sequence[str | Path]) -> list[Path]:
 
 
 def read_run(folder: Path) -> RunRecord:
-    if baseline_state.is_baseline(read_json(folder / "checkpoint.json")):
-        return _read_baseline(folder)
+    data = read_json(folder / "checkpoint.json")
+    model = data.get("simulator_model") if isinstance(data, dict) else None
+    if baseline_state.is_baseline(data):
+        return _read_baseline(folder, model)
     # A report reads a finished run's figures under any simulator model (a run folder keeps the
     # model it was made with); only going on with a run needs today's.
     state = checkpoint.load(folder / "checkpoint.json", to_resume=False)
@@ -103,16 +106,17 @@ def read_run(folder: Path) -> RunRecord:
     solved_entry = state.solved if state.finished == "solved" else None
     solved = solved_entry["generation"] if solved_entry and solved_entry.get("validation") is not None else None
     validation = state.best.get("validation") if state.best else None
-    return RunRecord(folder, config, state.finished, solved, state.log, validation, held_out=held_out.read(folder))
+    return RunRecord(folder, config, state.finished, solved, state.log, validation, held_out=held_out.read(folder),
+                     simulator_model=model)
 
 
-def _read_baseline(folder: Path) -> RunRecord:
+def _read_baseline(folder: Path, model: int | None) -> RunRecord:
     state = baseline_state.load(folder / "checkpoint.json", to_resume=False)
     config = RunFolder(folder).stored_config()
     solved = state.solved["generation"] if state.finished == "solved" and state.solved else None
     validation = state.best.get("validation") if state.best else None
     return RunRecord(folder, config, state.finished, solved, state.log, validation, state.method, state.budget,
-                     held_out.read(folder))
+                     held_out.read(folder), model)
 
 
 def fingerprint(record: RunRecord) -> str:

@@ -18,6 +18,7 @@ from dogbot.atomic import write_text
 from dogbot.baseline.state import RESUMABLE
 from dogbot.binomial import wilson_interval
 from dogbot.errors import ConfigError, OutputError
+from dogbot.sim.simulator import MODEL_VERSION
 from dogbot.study.collect import RunRecord, find_run_folders, read_run
 from dogbot.study.manifest import MANIFEST
 from dogbot.study.table import (
@@ -246,6 +247,7 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
                          "(written before validation existed, or stopped before validating), not counted as solved: "
                          + ", ".join(f"seed {r.seed}" for r in group.not_validated)
                          + ". Resume them, or measure them with `dogbot validate <run>/best.json`.")
+        lines += model_lines(group)
         if group.unfinished:
             lines.append(f"**{count(len(group.unfinished), 'unfinished run')}, left out of the numbers:** "
                          + ", ".join(f"seed {r.seed} ({count(len(r.log), 'generation')} done)" for r in group.unfinished)
@@ -253,3 +255,17 @@ def to_markdown(groups: Sequence[Group], rows: Sequence[Row], directories: Seque
         lines += ["", f"![best fitness]({pictures[group.label].name})", ""]
     lines += ["## Success by generation", "", f"![cumulative success]({success_png.name})", ""]
     return "\n".join(lines)
+
+
+def model_lines(group: Group) -> list[str]:
+    """Say when a group's runs were made with an older simulator, or with several: a run folder keeps the
+    physics it was made with, and a table over two models compares two robots."""
+    models = group.simulator_models
+    if set(models) == {MODEL_VERSION}:
+        return []
+    named = {m: f"simulator model {m}" if m is not None else "an unrecorded simulator model" for m in models}
+    if len(models) == 1:
+        (model,) = models
+        return [f"Made with {named[model]}; today's is model {MODEL_VERSION}."]
+    parts = [f"{named[m]}: " + ", ".join(f"seed {r.seed}" for r in runs) for m, runs in models.items()]
+    return [f"**Runs of several simulator models, in one group** ({'; '.join(parts)}): their numbers mix two physics."]

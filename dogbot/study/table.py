@@ -38,6 +38,14 @@ class Group:
         return [r for r in self.runs if r.validation is None]
 
     @property
+    def simulator_models(self) -> dict[int | None, list[RunRecord]]:
+        """The group's finished runs by the simulator model they were made with (None: not recorded)."""
+        models: dict[int | None, list[RunRecord]] = {}
+        for run in self.runs:
+            models.setdefault(run.simulator_model, []).append(run)
+        return models
+
+    @property
     def horizon(self) -> int:
         """The last generation any finished run reached (evolution: at most the budget). Per-generation
         figures stop here: past it nothing changes, and the budget alone may be huge

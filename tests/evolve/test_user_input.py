@@ -353,7 +353,7 @@ def test_the_summary_says_when_the_best_is_a_finalist(small_config: Path, tmp_pa
                              "the stopping rule, chosen on its validation); ")
 
 
-@pytest.mark.parametrize("stored, made", [(3, "simulator model 3"), (None, "a simulator model before 4")])
+@pytest.mark.parametrize("stored, made", [(3, "simulator model 3"), (None, "an unrecorded simulator model")])
 def test_a_run_the_simulator_changed_under_is_refused_on_resume(small_config: Path, tmp_path: Path, stored, made) -> None:
     # Resumed under other physics its remaining generations would walk other trajectories than
     # its first: the run would equal no uninterrupted one.
@@ -371,8 +371,17 @@ def test_a_run_the_simulator_changed_under_is_refused_on_resume(small_config: Pa
     assert (result.exit_code, result.output) == (1, (
         f"Error: {folder / 'checkpoint.json'}: simulator_model: made with {made}, this is model 4: resumed, its "
         "generations would walk other trajectories; resume it with the dogbot that made it\n"))
-    # Reporting it only reads its figures: any model's run is reported.
-    reported = CliRunner().invoke(main, ["report", str(folder), "--out", str(tmp_path / "report.md")])
+    # Reporting it only reads its figures: any model's run is reported, and the report says which model.
+    report = tmp_path / "report.md"
+    reported = CliRunner().invoke(main, ["report", str(folder), "--out", str(report)])
     assert reported.exit_code == 0, reported.output
-    assert "unreadable" not in (tmp_path / "report.md").read_text()
-    assert re.search(r"^\| \S+ \| 1 \| ", (tmp_path / "report.md").read_text(), re.M)  # one run counted
+    assert "unreadable" not in report.read_text()
+    assert re.search(r"^\| \S+ \| 1 \| ", report.read_text(), re.M)  # one run counted
+    assert f"Made with {made}; today's is model 4." in report.read_text()
+    # Beside a run of today's model, the group says that it mixes two physics.
+    today = tmp_path / "today"  # another seed: the same seed twice is one run to the report
+    assert _evolve(str(small_config), "--out", str(today), "--generations", "0", "--workers", "1", "-q", "--seed", "5",
+                   *QUICK).exit_code == 0
+    assert CliRunner().invoke(main, ["report", str(folder), str(today), "--out", str(report)]).exit_code == 0
+    assert "**Runs of several simulator models, in one group**" in report.read_text()
+    assert "Made with" not in report.read_text()
