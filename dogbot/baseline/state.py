@@ -60,6 +60,11 @@ def is_baseline(data: Any) -> bool:
 
 def load(path: Path, to_resume: bool = True) -> BaselineState:
     data = read_json(path, missing="no checkpoint here: not a run folder, or the run never started")
+    return parse(data, path, to_resume)
+
+
+def parse(data: Any, path: Path, to_resume: bool = True) -> BaselineState:
+    """The baseline state in ``data``, read from ``path`` (named in errors), checked before it is trusted."""
     if not is_baseline(data):
         if isinstance(data, dict) and "checkpoint_version" in data:
             raise ConfigError(f"holds an evolution run, not a baseline: dogbot evolve --resume {path.parent}", source=path)

@@ -75,6 +75,11 @@ def check_simulator_model(data: dict[str, Any], path: Path, to_resume: bool = Tr
 
 def load(path: Path, to_resume: bool = True) -> RunState:
     data = read_json(path, missing="no checkpoint here: not a run folder, or the run never started")
+    return parse(data, path, to_resume)
+
+
+def parse(data: Any, path: Path, to_resume: bool = True) -> RunState:
+    """The run state in ``data``, read from ``path`` (named in errors), checked before it is trusted."""
     if not isinstance(data, dict):
         raise ConfigError(f"expected a JSON object (a dogbot checkpoint), got {describe(data)}", source=path)
     if data.get("checkpoint_version") != CHECKPOINT_VERSION:

@@ -93,13 +93,14 @@ def find_run_folders(directories: Sequence[str | Path]) -> list[Path]:
 
 
 def read_run(folder: Path) -> RunRecord:
-    data = read_json(folder / "checkpoint.json")
+    path = folder / "checkpoint.json"
+    data = read_json(path)  # read once: checkpoints are large, and a report reads many
     model = data.get("simulator_model") if isinstance(data, dict) else None
-    if baseline_state.is_baseline(data):
-        return _read_baseline(folder, model)
     # A report reads a finished run's figures under any simulator model (a run folder keeps the
     # model it was made with); only going on with a run needs today's.
-    state = checkpoint.load(folder / "checkpoint.json", to_resume=False)
+    if baseline_state.is_baseline(data):
+        return _read_baseline(folder, baseline_state.parse(data, path, to_resume=False), model)
+    state = checkpoint.parse(data, path, to_resume=False)
     config = RunFolder(folder).stored_config()
     # Solved means its best candidate passed validation: a run from before validation
     # stopped on a program that merely reached the goal, and does not count.
@@ -110,8 +111,7 @@ def read_run(folder: Path) -> RunRecord:
                      simulator_model=model)
 
 
-def _read_baseline(folder: Path, model: int | None) -> RunRecord:
-    state = baseline_state.load(folder / "checkpoint.json", to_resume=False)
+def _read_baseline(folder: Path, state: baseline_state.BaselineState, model: int | None) -> RunRecord:
     config = RunFolder(folder).stored_config()
     solved = state.solved["generation"] if state.finished == "solved" and state.solved else None
     validation = state.best.get("validation") if state.best else None

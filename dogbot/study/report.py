@@ -268,4 +268,4 @@ def model_lines(group: Group) -> list[str]:
         (model,) = models
         return [f"Made with {named[model]}; today's is model {MODEL_VERSION}."]
     parts = [f"{named[m]}: " + ", ".join(f"seed {r.seed}" for r in runs) for m, runs in models.items()]
-    return [f"**Runs of several simulator models, in one group** ({'; '.join(parts)}): their numbers mix two physics."]
+    return [f"**Runs of several simulator models, in one group** ({'; '.join(parts)}): their numbers mix the physics of each."]
