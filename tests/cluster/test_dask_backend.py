@@ -167,15 +167,17 @@ def test_no_workers_then_losing_the_scheduler_are_one_error_line_each(experiment
             assert time.monotonic() < deadline, "dask scheduler did not start"
             time.sleep(0.05)
         address = json.loads(info.read_text())["address"]
+        # The timeout also bounds connecting, which a loaded machine may not do within 1 s
+        # (this test failed once beside two evolution runs); 3 s leaves room, for 2 s more.
         with pytest.raises(DogbotError) as caught:
-            DaskPool(experiment, address, timeout=1)
-        assert str(caught.value) == f"{address}: the Dask scheduler has no workers after 1 s"
+            DaskPool(experiment, address, timeout=3)
+        assert str(caught.value) == f"{address}: the Dask scheduler has no workers after 3 s"
         worker = start("worker", address, "--host", "127.0.0.1", "--nthreads", "1", "--no-nanny", "--no-dashboard")
         with distributed.Client(address, set_as_default=False, timeout=10) as watcher:
             watcher.wait_for_workers(1, timeout=30)
             # The worker kills the scheduler the moment it starts the generation's first chunk.
             watcher.run(_kill_at_the_first_chunk, str(tmp_path / "killed"), scheduler.pid)
-            with DaskPool(experiment, address, timeout=2) as evaluator:
+            with DaskPool(experiment, address, timeout=30) as evaluator:  # only bounds connecting here
                 with pytest.raises(DogbotError) as caught:
                     evaluator.evaluate(keys, SEEDS)
         assert (tmp_path / "killed").exists()
