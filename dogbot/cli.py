@@ -83,15 +83,21 @@ def maze_show(maze_files: tuple[str, ...], out: str | None) -> None:
 @click.option("--cell", type=float, default=70.0, show_default=True, help="Cell side (cm).")
 @click.option("--fillet", type=float, default=10.0, show_default=True, help="Legs of the diagonal in each concave corner (cm).")
 @click.option("--goal-radius", type=float, default=25.0, show_default=True, help="The goal circle's radius (cm).")
+@click.option("--posts", type=float, default=0.0, show_default=True,
+              help="The share of through cells (corridors) given a post: a short wall across, off a side wall.")
+@click.option("--post-offset", type=float, default=10.0, show_default=True, help="A post's gap from its wall's face (cm).")
+@click.option("--post-length", type=float, default=10.0, show_default=True, help="A post's length across the corridor (cm).")
 @click.option("--count", type=int, help="Write this many mazes, seeds SEED, SEED+1, ..., into the folder --out.")
 @click.option("--out", "-o", type=click.Path(), help="The maze file (default: print it), or with --count the folder.")
 @domain_errors
-def maze_generate(seed, cols, rows, cell, fillet, goal_radius, count, out) -> None:  # type: ignore[no-untyped-def]
+def maze_generate(seed, cols, rows, cell, fillet, goal_radius, posts, post_offset, post_length, count,  # type: ignore[no-untyped-def]
+                  out) -> None:
     """Generate a perfect grid maze (randomised depth-first search): the same seed, the same file."""
     from dogbot.maze.generate import MazeParameters
     from dogbot.maze.generate_command import generate_command
 
-    written = generate_command(MazeParameters(seed, cols, rows, cell, fillet, goal_radius), count=count, out=out)
+    parameters = MazeParameters(seed, cols, rows, cell, fillet, goal_radius, posts, post_offset, post_length)
+    written = generate_command(parameters, count=count, out=out)
     if isinstance(written, str):
         click.echo(written, nl=False)
         return

@@ -40,7 +40,8 @@ from pydantic import BeforeValidator, Field, ValidationInfo, field_validator, mo
 from pydantic_core import PydanticCustomError
 
 from dogbot.limits import MAX_TRIALS
-from dogbot.maze.generate import DEFAULT_CELL, DEFAULT_FILLET, DEFAULT_GOAL_RADIUS, MazeParameters, generate, layout
+from dogbot.maze.generate import (DEFAULT_CELL, DEFAULT_FILLET, DEFAULT_GOAL_RADIUS, DEFAULT_POST_LENGTH,
+                                  DEFAULT_POST_OFFSET, MazeParameters, generate, layout)
 from dogbot.maze.loader import check_maze
 from dogbot.maze.model import Maze
 from dogbot.validation import Schema, describe
@@ -89,6 +90,10 @@ class MazeFamily(Schema):
     cell: float = Field(DEFAULT_CELL, gt=0, le=500)
     fillet: float = Field(DEFAULT_FILLET, ge=0)
     goal_radius: float = Field(DEFAULT_GOAL_RADIUS, gt=0)
+    # Posts across the straight corridors (dogbot.maze.posts): the share of the through cells given one.
+    posts: float = Field(0.0, ge=0, le=1)
+    post_offset: float = Field(DEFAULT_POST_OFFSET, gt=0)
+    post_length: float = Field(DEFAULT_POST_LENGTH, gt=0)
     train: SeedRange
     test: SeedRange
     per_generation: int = Field(4, ge=1, le=100)
@@ -130,7 +135,7 @@ class MazeFamily(Schema):
                              f"{self.train[1] - self.train[0] + 1} seeds")
         # The smallest and the largest grid the ranges can draw (cols and rows are drawn apart).
         for cols, rows in ((self.cols[0], self.rows[0]), (self.cols[1], self.rows[1])):
-            for option, problem in MazeParameters(0, cols, rows, self.cell, self.fillet, self.goal_radius).problems():
+            for option, problem in self._parameters(0, cols, rows).problems():
                 raise ValueError(f"{option}: {problem}" + (f" ({cols} x {rows} can be drawn)" if option == "cols" else ""))
         return self
 
@@ -143,7 +148,11 @@ class MazeFamily(Schema):
         rng = np.random.default_rng([SIZE_STREAM, seed])
         cols = int(rng.integers(self.cols[0], self.cols[1] + 1))
         rows = int(rng.integers(self.rows[0], self.rows[1] + 1))
-        return MazeParameters(seed, cols, rows, self.cell, self.fillet, self.goal_radius)
+        return self._parameters(seed, cols, rows)
+
+    def _parameters(self, seed: int, cols: int, rows: int) -> MazeParameters:
+        return MazeParameters(seed, cols, rows, self.cell, self.fillet, self.goal_radius, self.posts,
+                              self.post_offset, self.post_length)
 
     def maze(self, seed: int) -> Maze:
         """Maze ``seed`` of this family, checked as the loader checks a file."""
@@ -169,7 +178,8 @@ class MazeFamily(Schema):
 
     def describe(self) -> str:
         span = lambda pair: str(pair[0]) if pair[0] == pair[1] else f"{pair[0]}-{pair[1]}"  # noqa: E731
-        return f"generated perfect mazes, {span(self.cols)} x {span(self.rows)} cells of {self.cell:g} cm"
+        posts = f", posts in {self.posts:.0%} of the through cells" if self.posts > 0 else ""
+        return f"generated perfect mazes, {span(self.cols)} x {span(self.rows)} cells of {self.cell:g} cm{posts}"
 
 
 @lru_cache(maxsize=65536)

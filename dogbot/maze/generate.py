@@ -22,7 +22,9 @@ The layout, in cm:
 - the start at the centre of a corner cell (which corner: drawn), facing its
   open side (drawn when both are open);
 - the goal at the centre of the cell farthest from the start along the maze's
-  passages (ties: drawn), a circle of ``goal_radius`` cm.
+  passages (ties: drawn), a circle of ``goal_radius`` cm;
+- posts in a share ``posts`` of the through cells (none by default;
+  ``dogbot.maze.posts``), from a generator of their own.
 
 ``maze_yaml`` writes the maze as a segment-form file (docs/maze-format.md)
 whose bytes depend only on the parameters, so the same seed always gives the
@@ -39,6 +41,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from dogbot.maze.model import Goal, Maze, Wall
+from dogbot.maze.posts import max_post_reach, post_walls
 from dogbot.maze.schema import MAX_SIDE
 from dogbot.robot import HALF_L, HALF_W, Pose
 
@@ -46,6 +49,8 @@ WALL_THICKNESS = 2.0
 DEFAULT_CELL = 70.0
 DEFAULT_FILLET = 10.0
 DEFAULT_GOAL_RADIUS = 25.0
+DEFAULT_POST_OFFSET = 10.0
+DEFAULT_POST_LENGTH = 10.0
 MAX_CELLS = 20
 """Columns or rows, at most: a 20 x 20 maze of 70 cm cells is 14 m across."""
 
@@ -82,6 +87,9 @@ class MazeParameters:
     cell: float = DEFAULT_CELL
     fillet: float = DEFAULT_FILLET
     goal_radius: float = DEFAULT_GOAL_RADIUS
+    posts: float = 0.0  # the share of through cells given a post (dogbot.maze.posts); 0: none
+    post_offset: float = DEFAULT_POST_OFFSET
+    post_length: float = DEFAULT_POST_LENGTH
 
     def problems(self) -> Iterator[tuple[str, str]]:
         """(option, what is wrong) for every parameter out of range."""
@@ -103,6 +111,16 @@ class MazeParameters:
             yield "fillet", f"must be 0 to {max_fillet(self.cell):.1f} cm for {self.cell:g} cm cells, got {self.fillet:g}"
         if not 0 < self.goal_radius <= self.cell / 2 - WALL_THICKNESS / 2:
             yield "goal_radius", f"must be more than 0 and at most half the corridor ({self.cell / 2 - 1:g} cm), got {self.goal_radius:g}"
+        if not 0 <= self.posts <= 1:
+            yield "posts", f"must be a share, 0 to 1, got {self.posts:g}"
+        if not self.post_offset > 0:
+            yield "post_offset", f"must be more than 0 cm (a post off its wall, not a fin), got {self.post_offset:g}"
+        if not self.post_length > 0:
+            yield "post_length", f"must be more than 0 cm, got {self.post_length:g}"
+        reach = max_post_reach(self.cell, WALL_THICKNESS, SPIN_RADIUS)
+        if self.posts > 0 and not self.post_offset + self.post_length <= reach:
+            yield "post_length", (f"a post may reach at most {reach:.1f} cm from its wall in {self.cell:g} cm cells "
+                                  f"(the robot must spin in place beside it), got {self.post_offset:g} + {self.post_length:g}")
 
 
 @dataclass(frozen=True)
@@ -239,11 +257,17 @@ def _centre(cell: Cell, size: float) -> tuple[float, float]:
 def describe(parameters: MazeParameters, plan: Layout) -> str:
     p = parameters
     corner = CORNER_NAMES[(int(plan.start[0] > 0), int(plan.start[1] > 0))]
+    posts, post_options = "", ""
+    if p.posts > 0:  # (a maze without posts keeps the text it had before there were any)
+        count = len(post_walls(plan, p.seed, p.cell, p.posts, p.post_offset, p.post_length, WALL_THICKNESS))
+        posts = (f" {count} posts of {_num(p.post_length)} cm across corridors, {_num(p.post_offset)} cm off a "
+                 f"side wall (in a share of {_num(p.posts)} of the through cells).")
+        post_options = f" --posts {_num(p.posts)} --post-offset {_num(p.post_offset)} --post-length {_num(p.post_length)}"
     return (f"A perfect maze (randomised depth-first search), {p.cols} x {p.rows} cells of {_num(p.cell)} cm, "
             f"seed {p.seed}: the start in the {corner} corner facing {plan.heading} degrees, the goal "
             f"{plan.path_cells} cells away along the passages (the farthest cell). Fillets of {_num(p.fillet)} cm in "
-            f"the concave corners. Made by: dogbot maze generate --seed {p.seed} --cols {p.cols} --rows {p.rows} "
-            f"--cell {_num(p.cell)} --fillet {_num(p.fillet)} --goal-radius {_num(p.goal_radius)}")
+            f"the concave corners.{posts} Made by: dogbot maze generate --seed {p.seed} --cols {p.cols} --rows {p.rows} "
+            f"--cell {_num(p.cell)} --fillet {_num(p.fillet)} --goal-radius {_num(p.goal_radius)}{post_options}")
 
 
 def _num(value: float) -> str:
@@ -322,5 +346,7 @@ class Generated:
 def generate(parameters: MazeParameters) -> Generated:
     """The maze of ``parameters`` (assumed valid: see ``MazeParameters.problems``)."""
     plan = layout(parameters.seed, parameters.cols, parameters.rows)
-    walls = grid_walls(plan, parameters.cell) + fillets(plan, parameters.cell, parameters.fillet)
+    p = parameters
+    walls = grid_walls(plan, p.cell) + fillets(plan, p.cell, p.fillet)
+    walls += post_walls(plan, p.seed, p.cell, p.posts, p.post_offset, p.post_length, WALL_THICKNESS)
     return Generated(parameters, plan, tuple(walls))

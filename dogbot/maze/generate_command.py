@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 from dogbot.atomic import write_text
@@ -31,8 +32,7 @@ def generate_command(parameters: MazeParameters, *, count: int | None = None, ou
         raise UsageError("with --count, --out names a folder, and this is a file", source=folder)
     written = []
     for seed in range(parameters.seed, parameters.seed + count):
-        one = MazeParameters(seed, parameters.cols, parameters.rows, parameters.cell, parameters.fillet,
-                             parameters.goal_radius)
+        one = replace(parameters, seed=seed)
         path = folder / f"{maze_name(one)}.yaml"
         write_text(path, generate(one).yaml())
         written.append(path)
