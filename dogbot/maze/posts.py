@@ -1,4 +1,4 @@
-"""Posts: short free-standing walls in a generated maze's straight corridors.
+"""Posts: short free-standing walls across the corridors of a generated maze.
 
 Why: in a perfect maze of bare corridors the five-node feeler follower (left on
 the right feeler, right on the left one, else forward) is the generalist, and
