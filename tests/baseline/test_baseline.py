@@ -140,13 +140,14 @@ def test_a_learner_trains_in_every_maze_of_a_multi_maze_config(method, monkeypat
     assert set(mazes) == {0, 1, 2}
 
 
-def test_the_best_program_validates_replays_and_builds_a_brain_image(tmp_path):
+@pytest.mark.parametrize("method", ["random", "qlearning", pytest.param("ppo", marks=needs_rl)])
+def test_the_best_program_validates_replays_and_builds_a_brain_image(method, tmp_path):
     out = tmp_path / "run"
-    result = CliRunner().invoke(main, ["baseline", "qlearning", "maze1", "--episodes", "150", "--seed", "3",
+    result = CliRunner().invoke(main, ["baseline", method, "maze1", "--episodes", str(BUDGETS[method]), "--seed", "3",
                                        "--out", str(out), "--quiet", "--set", "evolution.validation.trials=20"])
     assert result.exit_code == 0, result.output
     record = json.loads((out / "best.json").read_text())
-    assert record["method"] == "qlearning" and record["typing"] == "strict"
+    assert record["method"] == method and record["typing"] == "strict"
     stored = record["validation"]
     validated = CliRunner().invoke(main, ["validate", str(out / "best.json")])
     assert validated.exit_code == 0, validated.output
@@ -158,8 +159,9 @@ def test_the_best_program_validates_replays_and_builds_a_brain_image(tmp_path):
     assert (tmp_path / "b" / "brain.s19").read_text().startswith("S0")
     report = CliRunner().invoke(main, ["report", str(out), "--out", str(tmp_path / "report.md")])
     assert report.exit_code == 0, report.output
-    row = next(line for line in (tmp_path / "report.md").read_text().splitlines() if line.startswith("| maze1 qlearning | 1 |"))
-    assert "| Q-learning |" in row and "| GP |" not in row  # the search column names the method
+    row = next(line for line in (tmp_path / "report.md").read_text().splitlines() if line.startswith(f"| maze1 {method} | 1 |"))
+    name = {"random": "random tables", "qlearning": "Q-learning", "ppo": "PPO"}[method]
+    assert f"| {name} |" in row and "| GP |" not in row  # the search column names the method
 
 
 def test_a_missing_extra_is_one_line_naming_it(monkeypatch, tmp_path):
