@@ -254,13 +254,12 @@ def _centre(cell: Cell, size: float) -> tuple[float, float]:
     return ((cell[0] + 0.5) * size, (cell[1] + 0.5) * size)
 
 
-def describe(parameters: MazeParameters, plan: Layout) -> str:
+def describe(parameters: MazeParameters, plan: Layout, post_count: int) -> str:
     p = parameters
     corner = CORNER_NAMES[(int(plan.start[0] > 0), int(plan.start[1] > 0))]
     posts, post_options = "", ""
     if p.posts > 0:  # (a maze without posts keeps the text it had before there were any)
-        count = len(post_walls(plan, p.seed, p.cell, p.posts, p.post_offset, p.post_length, WALL_THICKNESS))
-        posts = (f" {count} posts of {_num(p.post_length)} cm across corridors, {_num(p.post_offset)} cm off a "
+        posts = (f" {post_count} posts of {_num(p.post_length)} cm across corridors, {_num(p.post_offset)} cm off a "
                  f"side wall (in a share of {_num(p.posts)} of the through cells).")
         post_options = f" --posts {_num(p.posts)} --post-offset {_num(p.post_offset)} --post-length {_num(p.post_length)}"
     return (f"A perfect maze (randomised depth-first search), {p.cols} x {p.rows} cells of {_num(p.cell)} cm, "
@@ -293,11 +292,13 @@ def picture(plan: Layout) -> list[str]:
 
 @dataclass(frozen=True)
 class Generated:
-    """A generated maze: its parameters, layout and segment walls (inner walls, then fillets)."""
+    """A generated maze: its parameters, layout and segment walls (inner walls, fillets, then its
+    ``posts`` posts)."""
 
     parameters: MazeParameters
     plan: Layout
     walls: tuple[Wall, ...]
+    posts: int = 0
 
     @property
     def width(self) -> float:
@@ -314,7 +315,7 @@ class Generated:
         lines = [f"# {line}" for line in picture(plan)]
         lines += [
             f"name: {maze_name(p)}",
-            f"description: >-\n  {describe(p, plan)}",
+            f"description: >-\n  {describe(p, plan, self.posts)}",
             f"bounds: [{_num(self.width)}, {_num(self.height)}]",
             f"wall_thickness: {_num(WALL_THICKNESS)}",
             "walls:" if self.walls else "walls: []",
@@ -331,7 +332,7 @@ class Generated:
         exact = lambda value: float(_num(value))  # noqa: E731 - the value the file holds
         return Maze(
             name=maze_name(p),
-            description=describe(p, plan),
+            description=describe(p, plan, self.posts),
             width=exact(self.width),
             height=exact(self.height),
             walls=tuple(tuple(exact(v) for v in wall) for wall in self.walls),  # type: ignore[misc]
@@ -347,6 +348,6 @@ def generate(parameters: MazeParameters) -> Generated:
     """The maze of ``parameters`` (assumed valid: see ``MazeParameters.problems``)."""
     plan = layout(parameters.seed, parameters.cols, parameters.rows)
     p = parameters
-    walls = grid_walls(plan, p.cell) + fillets(plan, p.cell, p.fillet)
-    walls += post_walls(plan, p.seed, p.cell, p.posts, p.post_offset, p.post_length, WALL_THICKNESS)
-    return Generated(parameters, plan, tuple(walls))
+    posts = post_walls(plan, p.seed, p.cell, p.posts, p.post_offset, p.post_length, WALL_THICKNESS)
+    walls = grid_walls(plan, p.cell) + fillets(plan, p.cell, p.fillet) + posts
+    return Generated(parameters, plan, tuple(walls), len(posts))

@@ -64,15 +64,14 @@ def post_walls(plan: "Layout", seed: int, cell: float, share: float, offset: flo
     half = wall_thickness / 2
     walls: list[Wall] = []
     for (x, y), east_west, walled in through_cells(plan):
-        placed, high = rng.random() < share, bool(rng.integers(2))  # both drawn for every cell
+        placed, side = rng.random() < share, int(rng.integers(2))  # both drawn for every cell
         if not placed:
             continue
-        if not walled[high]:  # a T: the post stands off the one side wall there is
-            high = not high
-        low_side = not high
-        # The side wall's face the post stands off, and the direction into the corridor.
-        grid_line = (y if east_west else x) + (0 if low_side else 1)
-        inward = 1 if low_side else -1
+        if not walled[side]:  # a T: the post stands off the one side wall there is
+            side = 1 - side
+        # The side wall's face the post stands off (0: the low one), and the direction into the corridor.
+        grid_line = (y if east_west else x) + side
+        inward = 1 if side == 0 else -1
         near = grid_line * cell + inward * (half + offset)
         far = near + inward * length
         middle = ((x if east_west else y) + 0.5) * cell
