@@ -53,7 +53,7 @@ def test_a_shipped_config_resolves_by_name_and_finds_its_maze(tmp_path: Path, mo
     assert resources.resolve_config("maze1") == REPO / "configs" / "maze1.yaml"
     assert resources.resolve_config("maze2.yaml") == REPO / "configs" / "maze2.yaml"
     assert resources.resolve_config("paper/maze1") == REPO / "configs" / "paper" / "maze1.yaml"
-    with pytest.raises(ConfigError, match=r"^nope: no such config file, and no shipped config of that name \(shipped: all-mazes, generalist, maze1, "):
+    with pytest.raises(ConfigError, match=r"^nope: no such config file, and no shipped config of that name \(shipped: all-mazes, generalist, generalist-posts, maze1, "):
         resources.resolve_config("nope")
     result = CliRunner().invoke(main, ["evolve", "maze1", "--generations", "0", "--out", "run", "-q", "--workers", "1",
                                        "--set", "gp.population=8", "--set", "gp.parents=6", "--set", "gp.offspring=8",
