@@ -14,6 +14,7 @@ from dogbot.maze.freespace import reachable
 from dogbot.maze.generate import SPIN_RADIUS, WALL_THICKNESS, MazeParameters, generate
 from dogbot.maze.loader import load_maze
 from dogbot.maze.posts import through_cells
+from dogbot.resources import resolve_config
 
 from ..evolve.test_family import FAMILY, family_config
 
@@ -108,3 +109,18 @@ def test_a_family_with_posts_draws_mazes_with_posts_and_refuses_posts_too_long(t
     with pytest.raises(ConfigError) as caught:
         load_config(path)
     assert str(caught.value).startswith(f"{path}: maze: post_length: a post may reach at most 23.2 cm")
+
+
+def test_the_shipped_posts_family_is_the_generalist_with_posts_in_half_the_through_cells_and_no_filter():
+    # Its comment says it keeps configs/generalist.yaml's settings but for these keys; a change
+    # to one config and not the other would make the README's side-by-side figures disagree.
+    posts, bare = load_config(resolve_config("generalist-posts")), load_config(resolve_config("generalist"))
+    assert (posts.name, posts.evolution.generations, posts.family.solvable) == ("generalist-posts", 24, None)
+    assert posts.family.parameters(7).posts == 0.5 and bare.family.parameters(7).posts == 0
+    same = ("gp", "episode", "fitness", "selection", "twin")
+    assert all(getattr(posts, key) == getattr(bare, key) for key in same)
+    assert posts.evolution.model_copy(update={"generations": 12}) == bare.evolution
+    seeds = range(posts.family.train[0], posts.family.train[0] + 60)
+    drawn = sum(len(_posts(posts.family.parameters(seed))) for seed in seeds)
+    cells = sum(len(through_cells(generate(posts.family.parameters(seed)).plan)) for seed in seeds)
+    assert 0.35 < drawn / cells < 0.65
