@@ -8,22 +8,21 @@
 #
 # Measured (README.md, "Mazes with posts", 20 seeds): the best passes (9 of 10
 # episodes) in at least 90 of the 100 unseen test mazes in 17 of 20 seeds
-# (median 96), random search's in none (median 69.5), the wall follower in
-# 4. Settings (chosen after seeing seeds 0-3): those of
-# configs/generalist.yaml, with
-# 24 generations, because GP's best programs here (13-47 nodes) are larger
-# than the feeler follower. The gate is the shipped generalist's (all 10
-# episodes in 38 of the 40 gate mazes), and 5 of 20 runs pass it: an
-# unsolved run's best is the one that did best in the gate mazes
-# (best_by: validation). Looser gates stop runs early on weaker programs,
-# since the stopping rule tries many candidates and keeps the first that
-# passes. With 9 of 10 episodes in 36 of 40 (the held-out test's criterion)
-# seeds 1 and 2 stopped in generations 7 and 4 on programs that pass in 87
-# and 90 of the 100 unseen mazes; with all 10 in 36 of 40, in generations 9
-# and 6 on programs that pass in 87 and 89. The strict
-# gate's picks for the same seeds pass in 96 and 100. No
-# solvability filter: every layout is kept, so no selection is made; GP's
-# programs pass in up to 100 of 100, so no layout seen is unsolvable.
+# (median 96), random search's in none (median 69.5), the wall follower in 4.
+# Settings (chosen after seeing seeds 0-3): those of configs/generalist.yaml,
+# with 24 generations, because GP's best programs here (13-47 nodes) are
+# larger than the feeler follower. The gate is the shipped generalist's (all
+# 10 episodes in 38 of the 40 gate mazes), and 5 of 20 runs pass it: an
+# unsolved run's best is the one that did best in the gate mazes (best_by:
+# validation). Looser gates stop runs early on weaker programs, since the
+# stopping rule tries many candidates and keeps the first that passes. With 9
+# of 10 episodes in 36 of 40 (the held-out test's criterion) seeds 1 and 2
+# stopped in generations 7 and 4 on programs that pass in 87 and 90 of the 100
+# unseen mazes; with all 10 in 36 of 40, in generations 9 and 6 on programs
+# that pass in 87 and 89. The strict gate's picks for the same seeds pass in
+# 96 and 100. No solvability filter: every layout is kept, so no selection is
+# made; GP's programs pass in up to 100 of 100, so no layout seen is
+# unsolvable.
 name: generalist-posts
 seed: 1
 maze:
